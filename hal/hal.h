@@ -52,6 +52,8 @@ typedef struct {
 typedef struct {
     hal_channel_t hip[HAL_NLEGS]; /* phi_i = theta3 - theta_leg_i and its rate */
     hal_channel_t imu_pitch;      /* theta3 (torso pitch, from the upward vertical) and rate */
+    bool foot_contact[HAL_NLEGS]; /* foot contact switch per leg (true = touching) */
+    bool contact_valid;           /* false: the contact switches cannot be trusted */
     uint32_t drive_fault[HAL_NLEGS]; /* 0 = none, else the drive's own fault code */
 } hal_sensors_t;
 
