@@ -81,10 +81,13 @@ void model_torso_pos(const model_params_t *p, const double q_rad[3], double xz_m
 double model_kinetic_j(const model_params_t *p, const double q_rad[3], const double dq_rad_s[3]);
 double model_potential_j(const model_params_t *p, const double q_rad[3]);
 double model_energy_j(const model_params_t *p, const double q_rad[3], const double dq_rad_s[3]);
-/* Angular momentum about the stance foot (kg m^2/s), positive counter-clockwise
- * seen with x right and z up... sign documented in model_kinematics.c. */
+/* Angular momentum about the stance foot (kg m^2/s) from the point masses:
+ * H = sum_i m_i [(z_i - z_P) vx_i - (x_i - x_P) vz_i], positive in the sense of
+ * increasing theta (from +z toward +x: clockwise drawn with x right, z up). With this
+ * sign H about the stance foot equals sum_j (D dq)_j. See model_kinematics.c. */
 double model_ang_mom_stance(const model_params_t *p, const double q_rad[3], const double dq_rad_s[3]);
-/* Angular momentum about the swing foot (the new stance foot after an impact). */
+/* Angular momentum about the fixed point where the swing foot is (the new stance
+ * foot after an impact), same sign. Conserved across an impact. */
 double model_ang_mom_swing_foot(const model_params_t *p, const double q_rad[3], const double dq_rad_s[3]);
 
 /*
@@ -93,14 +96,17 @@ double model_ang_mom_swing_foot(const model_params_t *p, const double q_rad[3], 
  * (theta1 now the new stance leg = old swing leg): q+ = R q- (eq 7), dq+ = Delta(q-) dq-
  * (eq 8, evaluated at the pre-impact angles). impulse_ns: the ground impulse at the
  * landing foot (Fx, Fz) in N s from the extended-coordinate formulation; callers check
- * Fz > 0 and |Fx/Fz| <= mu. Returns MODEL_OK or MODEL_EIMPACT.
+ * Fz > 0 and |Fx/Fz| <= mu. Returns MODEL_OK, MODEL_ENULL, a MODEL_EPARAM_* code
+ * (invalid parameters) or MODEL_EIMPACT (singular or non-finite result).
  */
 model_err_t model_impact(const model_params_t *p, const double q_minus_rad[3], const double dq_minus_rad_s[3],
                          double q_plus_rad[3], double dq_plus_rad_s[3], double impulse_ns[2]);
-/* The 3x3 matrix of eq (8) at the pre-impact angles. */
+/* The 3x3 matrix of eq (8) at the pre-impact angles (rows in post-impact labels,
+ * relabelling included). Parameters must be valid. */
 void model_impact_matrix(const model_params_t *p, const double q_minus_rad[3], double delta[3][3]);
 /* The same map solved in extended coordinates (q, x_st, z_st): a 5x5 linear solve.
- * Independent of eq (8); used to compute the impulse and to check eq (8). */
+ * Independent of eq (8); used to compute the impulse and to check eq (8). dq_plus is
+ * relabelled (R applied). Same return codes as model_impact. */
 model_err_t model_impact_extended(const model_params_t *p, const double q_minus_rad[3],
                                   const double dq_minus_rad_s[3], double dq_plus_rad_s[3],
                                   double impulse_ns[2]);
