@@ -141,7 +141,7 @@ model_err_t model_impact_extended(const model_params_t *p, const double q_minus_
 model_err_t model_impact(const model_params_t *p, const double q_minus_rad[3], const double dq_minus_rad_s[3],
                          double q_plus_rad[3], double dq_plus_rad_s[3], double impulse_ns[2])
 {
-    if (q_plus_rad == NULL) return MODEL_ENULL;
+    if (q_plus_rad == NULL || dq_plus_rad_s == NULL) return MODEL_ENULL;
     double dq_ext[3];
     const model_err_t e = model_impact_extended(p, q_minus_rad, dq_minus_rad_s, dq_ext, impulse_ns);
     if (e != MODEL_OK) return e;

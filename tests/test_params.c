@@ -45,6 +45,26 @@ static void test_each_bad_field_has_its_code(void **state)
     assert_int_equal(model_params_validate(NULL), MODEL_ENULL);
 }
 
+/* The boundary is strict: the smallest positive double and large finite values are
+ * accepted, -0.0 is refused; the first bad field in declaration order is reported. */
+static void test_boundaries_and_first_bad_field(void **state)
+{
+    (void)state;
+    model_params_t p = MODEL_PARAMS_DEFAULT;
+    p.r_m = 4.9e-324;
+    p.g_m_s2 = 1e300;
+    assert_int_equal(model_params_validate(&p), MODEL_OK);
+    p.l_m = -0.0;
+    assert_int_equal(model_params_validate(&p), MODEL_EPARAM_L);
+    p.m_kg = 0.0;
+    p.g_m_s2 = (double)NAN;
+    assert_int_equal(model_params_validate(&p), MODEL_EPARAM_L);
+    p = MODEL_PARAMS_DEFAULT;
+    p.mh_kg = -1.0;
+    p.mt_kg = -1.0;
+    assert_int_equal(model_params_validate(&p), MODEL_EPARAM_MH);
+}
+
 static void test_every_code_has_a_message(void **state)
 {
     (void)state;
@@ -59,6 +79,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_are_valid),
         cmocka_unit_test(test_each_bad_field_has_its_code),
+        cmocka_unit_test(test_boundaries_and_first_bad_field),
         cmocka_unit_test(test_every_code_has_a_message),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
