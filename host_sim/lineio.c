@@ -71,10 +71,9 @@ lineio_status_t lineio_parse(const char *line, double *out, size_t n_min, size_t
     while (*s != '\0') {
         const char *e = s;
         while (*e != '\0' && !is_blank(*e)) e++;
-        if (n < n_max) {
-            const lineio_status_t st = parse_token(s, e, n + 1, &out[n], why, why_len);
-            if (st != LINEIO_OK) return st;
-        }
+        double extra; /* fields past n_max are still checked, so junk is named as junk */
+        const lineio_status_t st = parse_token(s, e, n + 1, n < n_max ? &out[n] : &extra, why, why_len);
+        if (st != LINEIO_OK) return st;
         n++;
         s = e;
         while (is_blank(*s)) s++;
