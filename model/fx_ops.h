@@ -23,13 +23,15 @@ int32_t fx_abs(int32_t a);
  */
 int32_t fx_mul(int32_t a, int32_t b, unsigned shift);
 
-/* Sum of products sum_i a[i]*b[i] kept in 64 bits, then rounded by 2^shift and
- * saturated once at the end (n <= 8). Used for dot products. */
+/* Sum of products sum_i a[i]*b[i], exact (66 bits, see fx.c), then rounded by
+ * 2^shift (ties away from zero) and saturated once at the end; n <= 8 (more are
+ * ignored), shift in [0, 62]. NULL a or b gives 0. Used for dot products. */
 int32_t fx_dot(const int32_t *a, const int32_t *b, unsigned n, unsigned shift);
 
 /*
- * fx_shift(x, from_f, to_f): change format from from_f to to_f fraction bits.
- * Rounds to nearest when bits are dropped, saturates when bits are added.
+ * fx_convert(x, from_f, to_f): change format from from_f to to_f fraction bits.
+ * Rounds to nearest (ties away from zero) when bits are dropped, saturates when bits
+ * are added. Never wraps.
  */
 int32_t fx_convert(int32_t x, unsigned from_f, unsigned to_f);
 
@@ -37,25 +39,32 @@ int32_t fx_convert(int32_t x, unsigned from_f, unsigned to_f);
  * fx_div(num, den, shift): round(num * 2^shift / den), saturated. With num in fn and
  * den in fd fraction bits the result has fn - fd + shift. den == 0 returns
  * INT32_MAX, INT32_MIN or 0 by the sign of num and sets *err to FX_EDIV0 when err is
- * non-NULL. Overflow saturates and sets *err to FX_EOVERFLOW. shift in [0, 31].
+ * non-NULL. Overflow saturates and sets *err to FX_EOVERFLOW. shift in [0, 31]; a
+ * larger shift returns 0 and sets FX_EARG. *err is written only on an error (never
+ * reset to FX_OK), so one variable initialised to FX_OK collects a chain of calls.
  */
 #define FX_OK 0
 #define FX_EDIV0 (-2)
 #define FX_EOVERFLOW (-3)
+#define FX_EARG (-4)
 int32_t fx_div(int32_t num, int32_t den, unsigned shift, int *err);
 
-/* fx_recip(den, fd, fr): 1/den with den in fd and the result in fr fraction bits.
- * Same zero and overflow rules as fx_div. */
+/* fx_recip(den, fd, fr): round(2^(fd+fr) / den) = 1/den with den in fd and the
+ * result in fr fraction bits. Same zero (INT32_MAX), overflow and *err rules as
+ * fx_div; fd + fr > 62 returns 0 and sets FX_EARG. */
 int32_t fx_recip(int32_t den, unsigned fd, unsigned fr, int *err);
 
-/* Wrap an angle in Q3.28 (any value in [-8, 8)) to [-pi, pi) in Q2.29... see fx_trig.c */
+/* Wrap an angle in Q3.28 (any value in [-8, 8)) to [-pi, pi) in Q2.29. Exact but
+ * for the rounding of 2 pi (0.13 LSB); never saturates. */
 int32_t fx_wrap_pi_q3_28(int32_t angle_q3_28);
 
 /*
- * sin and cos of an angle in Q3.28 rad (any representable angle; wrapped to [-pi, pi)
- * first), result in Q1.30. Maximum error stated in fx_trig.c and asserted by
- * tests/test_fx.c.
+ * sin and cos of an angle in Q3.28 rad (any representable angle; reduced exactly
+ * modulo pi/2 first), result in Q1.30 in [-1, 1]. Maximum error FX_TRIG_MAX_ERR_LSB
+ * LSB of Q1.30, derived in fx_trig.c and asserted by tests/test_fx.c. NULL outputs of
+ * fx_sincos are skipped.
  */
+#define FX_TRIG_MAX_ERR_LSB 2
 int32_t fx_sin(int32_t angle_q3_28);
 int32_t fx_cos(int32_t angle_q3_28);
 void fx_sincos(int32_t angle_q3_28, int32_t *sin_q1_30, int32_t *cos_q1_30);
