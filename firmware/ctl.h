@@ -1,0 +1,90 @@
+/* ctl.h - the control law in fixed point: Bezier virtual constraints, HZD and joint-space CTC, torque limit */
+/* SPDX-License-Identifier: MIT */
+#ifndef CTL_H
+#define CTL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "../model/fx.h"
+#include "../model/model_fx.h"
+#include "gait.h"
+
+/*
+ * docs/controller.md is the math; host_sim/ref_ctl.c computes the same in double.
+ * Formats: q, y in Q2.29 rad; rates in Q5.26; accelerations, v, Lf^2 h in Q8.23;
+ * Lg Lf h in Q3.28; det Lg Lf h in Q5.26; u in Q9.22 N m; phase s in Q1.30.
+ * No floating point; constant loop bounds; every result saturates.
+ */
+
+/* Bezier value and derivatives in s. */
+typedef struct {
+    q2_29_t b_rad;          /* b(s) */
+    q5_26_t db_ds_rad;      /* b'(s) */
+    q8_23_t d2b_ds2_rad;    /* b''(s) */
+} ctl_bezier_t;
+
+/*
+ * b(s) = sum_i alpha_i C(M,i) s^i (1-s)^(M-i), b' and b'' (docs/controller.md), by de
+ * Casteljau on alpha, on its first differences (Q3.28) and its second differences
+ * (Q5.26) with 64-bit lerps rounded to nearest. degree M in [3, GAIT_MAX_DEGREE]
+ * (others: everything 0); s in [0, 1] Q1.30 (clamped). Error bound: tests/test_ctl_bezier.c.
+ */
+void ctl_bezier_eval(const q2_29_t alpha_rad[GAIT_MAX_DEGREE + 1], int32_t degree, q1_30_t s,
+                     ctl_bezier_t *out);
+
+/* Phase s = (theta1 - theta1_plus) * ds_dtheta1, clamped to [0, 1] (Q1.30). */
+q1_30_t ctl_phase(const gait_fx_t *gait, q2_29_t theta1_rad);
+
+/* Gains of v = -Kp y - Kd dy. */
+typedef struct {
+    q16_15_t kp_per_s2;
+    q16_15_t kd_per_s;
+} ctl_gains_t;
+
+typedef enum {
+    CTL_OK = 0,
+    CTL_ESINGULAR = -2, /* |det Lg Lf h| < CTL_DET_MIN; u set to 0 */
+    CTL_ENUMERIC = -3   /* a model_fx intermediate saturated; u set to 0 */
+} ctl_err_t;
+
+#define CTL_DET_MIN_Q5_26 FX_Q5_26(0.1)
+
+/* Everything a control evaluation computes (telemetry and tests). */
+typedef struct {
+    q1_30_t s;
+    q2_29_t y_rad[2];          /* (theta3 - b0(s), theta2 - b1(s)) */
+    q5_26_t dy_rad_s[2];       /* H dq */
+    q5_26_t h1_rad[2];         /* H's first column -b_k' s' (the rest is constant) */
+    q3_28_t lglfh[2][2];       /* H D^-1 B */
+    q5_26_t det_lglfh;
+    q8_23_t lf2h_rad_s2[2];
+    q8_23_t v_rad_s2[2];
+    q9_22_t u_nm[2];           /* before saturation */
+} ctl_out_t;
+
+/*
+ * HZD input-output linearisation: u = (Lg Lf h)^-1 (v - Lf^2 h). q = (theta1, theta2,
+ * theta3) Q2.29, dq Q5.26. Returns CTL_OK, CTL_ESINGULAR or CTL_ENUMERIC.
+ */
+ctl_err_t ctl_hzd(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                  const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out);
+
+/* Joint-space computed torque: the same with C dq replaced by 0 in Lf^2 h. */
+ctl_err_t ctl_ctc(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                  const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out);
+
+/* The law both share, given the bias vector (C dq + G for hzd, G for ctc) in N m. */
+ctl_err_t ctl_linearise(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                        const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], const q9_22_t bias_nm[3],
+                        ctl_out_t *out);
+
+/* Clip each |u_i| to u_max_nm (> 0) in place; true when any was clipped. */
+bool ctl_saturate(q9_22_t u_nm[2], q9_22_t u_max_nm);
+
+/* 64-bit helpers (ctl_math.c): round(x / 2^n) ties away from zero, n in [0, 62]; and
+ * round(num / den) saturated to int32 (den == 0 gives 0). */
+int64_t ctl_round_shift64(int64_t x, unsigned n);
+int32_t ctl_div_round_sat(int64_t num, int64_t den);
+
+#endif /* CTL_H */

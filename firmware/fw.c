@@ -1,0 +1,206 @@
+/* fw.c - the firmware core: configuration, the pure control step and its state machine, commands */
+/* SPDX-License-Identifier: MIT */
+#include "fw.h"
+
+#include <stddef.h>
+
+#include "fw_supervisor.h"
+
+fw_config_t fw_config_default(void)
+{
+    fw_config_t c = {
+        .tick_us = 1000u,
+        .controller = FW_CTL_HZD,
+        .kp_per_s2 = FX_Q16_15(100.0),
+        .kd_per_s = FX_Q16_15(20.0),
+        .u_max_nm = FX_Q9_22(65.0),
+        .contact_debounce_ticks = 2u,
+        .swap_phase_min = FX_Q1_30(0.75),
+        .torque_limit_ticks = 50u,
+        .stale_limit_ticks = 3u,
+        .pitch_limit_rad = FX_Q2_29(1.0),
+        .hip_height_min_ratio = FX_Q1_30(0.5),
+    };
+    return c;
+}
+
+fw_err_t fw_config_validate(const fw_config_t *c)
+{
+    if (c == NULL) return FW_ENULL;
+    if (c->tick_us < 100u || c->tick_us > 100000u) return FW_ETICK;
+    if (c->controller != FW_CTL_HZD && c->controller != FW_CTL_CTC) return FW_ECTL;
+    if (c->kp_per_s2 < 0 || c->kp_per_s2 > FX_Q16_15(10000.0)) return FW_EGAIN;
+    if (c->kd_per_s < 0 || c->kd_per_s > FX_Q16_15(1000.0)) return FW_EGAIN;
+    if (c->u_max_nm <= 0 || c->u_max_nm > FX_Q9_22(500.0)) return FW_EUMAX;
+    if (c->contact_debounce_ticks < 1u || c->contact_debounce_ticks > 100u) return FW_EDEBOUNCE;
+    if (c->swap_phase_min <= 0 || c->swap_phase_min > FX_ONE_Q1_30) return FW_ELIMIT;
+    if (c->torque_limit_ticks < 1u || c->torque_limit_ticks > 1000000u) return FW_ELIMIT;
+    if (c->stale_limit_ticks < 1u || c->stale_limit_ticks > 1000u) return FW_ELIMIT;
+    if (c->pitch_limit_rad <= 0 || c->pitch_limit_rad > FX_PI_Q2_29) return FW_ELIMIT;
+    if (c->hip_height_min_ratio <= 0 || c->hip_height_min_ratio >= FX_ONE_Q1_30) return FW_ELIMIT;
+    return FW_OK;
+}
+
+fw_err_t fw_gait_validate(const gait_fx_t *g)
+{
+    if (g == NULL) return FW_ENULL;
+    if (g->degree < 3 || g->degree > GAIT_MAX_DEGREE) return FW_EGAIT;
+    if (g->theta1_minus_rad <= g->theta1_plus_rad) return FW_EGAIT;
+    /* ds_dtheta1 * (theta1_minus - theta1_plus) = 1 within 0.1 %: Q5.26 * Q2.29 = 55 bits */
+    int64_t span = (int64_t)g->theta1_minus_rad - (int64_t)g->theta1_plus_rad;
+    int64_t one = ctl_round_shift64(span * (int64_t)g->ds_dtheta1_per_rad, 25u); /* Q1.30 */
+    int64_t tol = (int64_t)FX_Q1_30(0.001);
+    if (one < (int64_t)FX_ONE_Q1_30 - tol || one > (int64_t)FX_ONE_Q1_30 + tol) return FW_EGAIT;
+    return FW_OK;
+}
+
+fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
+{
+    if (fw == NULL) return FW_ENULL;
+    fw_telemetry_t zero_tel = {0};
+    fw->tel = zero_tel;
+    fw->tel.state = FW_STATE_FAULT; /* until validated */
+    fw_err_t e = fw_config_validate(cfg);
+    if (e == FW_OK) e = fw_gait_validate(gait);
+    if (e != FW_OK) return e;
+    fw->cfg = *cfg;
+    fw->gait = *gait;
+    fw->model = MODEL_FX_PARAMS_DEFAULT;
+    fw->gains.kp_per_s2 = cfg->kp_per_s2;
+    fw->gains.kd_per_s = cfg->kd_per_s;
+    fw_est_init(&fw->est, HAL_LEG_A);
+    fw->last_now_us = 0;
+    fw->have_last_now = false;
+    fw->missed_tick = false;
+    fw->fault_reported = true; /* nothing to report */
+    fw->drives_on = false;
+    fw->sat_run_ticks = 0;
+    fw->tel.state = FW_STATE_INIT;
+    fw->tel.stance_leg = HAL_LEG_A;
+    return FW_OK;
+}
+
+static void latch_fault(fw_t *fw, uint32_t code, uint64_t now_us)
+{
+    fw->tel.state = FW_STATE_FAULT;
+    fw->tel.fault_code = code;
+    fw->tel.last_fault_code = code;
+    fw->tel.fault_time_us = now_us;
+    fw->fault_reported = false;
+    fw->tel.u_nm[0] = 0;
+    fw->tel.u_nm[1] = 0;
+}
+
+static void copy_estimate(fw_t *fw)
+{
+    fw->tel.stance_leg = fw->est.stance_leg;
+    fw->tel.s = fw->est.s;
+    for (int i = 0; i < 3; i++) {
+        fw->tel.q_rad[i] = fw->est.q_rad[i];
+        fw->tel.dq_rad_s[i] = fw->est.dq_rad_s[i];
+    }
+    fw->tel.stance_swaps = fw->est.swaps;
+}
+
+/* WALK: estimate, fall check, control law, saturation. Returns a fault code. */
+static uint32_t walk_step(fw_t *fw, const hal_sensors_t *sn, q9_22_t torque_nm[HAL_NLEGS])
+{
+    (void)fw_est_update(&fw->est, &fw->gait, sn, fw->cfg.contact_debounce_ticks, fw->cfg.swap_phase_min);
+    copy_estimate(fw);
+    uint32_t f = fw_sup_check_fall(&fw->cfg, fw->est.q_rad);
+    if (f != FW_FAULT_NONE) return f;
+    ctl_out_t out;
+    ctl_err_t e = (fw->cfg.controller == FW_CTL_CTC)
+                      ? ctl_ctc(&fw->gait, &fw->model, &fw->gains, fw->est.q_rad, fw->est.dq_rad_s, &out)
+                      : ctl_hzd(&fw->gait, &fw->model, &fw->gains, fw->est.q_rad, fw->est.dq_rad_s, &out);
+    for (int k = 0; k < 2; k++) {
+        fw->tel.y_rad[k] = out.y_rad[k];
+        fw->tel.dy_rad_s[k] = out.dy_rad_s[k];
+    }
+    fw->tel.det_lglfh = out.det_lglfh;
+    if (e == CTL_ESINGULAR) return FW_FAULT_SINGULAR;
+    if (e != CTL_OK) return FW_FAULT_NUMERIC;
+    bool sat = ctl_saturate(out.u_nm, fw->cfg.u_max_nm);
+    fw->tel.u_nm[0] = out.u_nm[0];
+    fw->tel.u_nm[1] = out.u_nm[1];
+    f = fw_sup_check_torque(fw, sat);
+    if (f != FW_FAULT_NONE) return f;
+    torque_nm[fw->est.stance_leg] = out.u_nm[0]; /* tau_st = u1 */
+    torque_nm[1 - fw->est.stance_leg] = out.u_nm[1]; /* tau_sw = u2 */
+    return FW_FAULT_NONE;
+}
+
+fw_state_t fw_step(fw_t *fw, const hal_sensors_t *sn, uint64_t now_us, q9_22_t torque_nm[HAL_NLEGS])
+{
+    torque_nm[HAL_LEG_A] = 0;
+    torque_nm[HAL_LEG_B] = 0;
+    if (fw->tel.ticks < UINT32_MAX) fw->tel.ticks++;
+    uint32_t f_time = fw_sup_check_time(fw, now_us); /* always: keeps the time stamp current */
+    fw_state_t st = fw->tel.state;
+    if (st == FW_STATE_FAULT) return st;
+    uint32_t f = fw_sup_check_sensors(&fw->cfg, sn);
+    if (f == FW_FAULT_NONE) f = f_time;
+    if (st == FW_STATE_INIT) {
+        if (f == FW_FAULT_NONE) fw->tel.state = FW_STATE_IDLE; /* first healthy tick */
+        return fw->tel.state;
+    }
+    if (f == FW_FAULT_NONE && st == FW_STATE_IDLE) {
+        /* not walking: follow which leg would be the stance leg at the start */
+        fw_est_init(&fw->est, fw_est_pick_stance(sn));
+        fw->est.swaps = fw->tel.stance_swaps;
+        (void)fw_est_update(&fw->est, &fw->gait, sn, UINT32_MAX, FX_ONE_Q1_30);
+        copy_estimate(fw);
+        fw->tel.u_nm[0] = 0;
+        fw->tel.u_nm[1] = 0;
+    }
+    if (f == FW_FAULT_NONE && st == FW_STATE_WALK) f = walk_step(fw, sn, torque_nm);
+    if (f != FW_FAULT_NONE) {
+        latch_fault(fw, f, now_us);
+        torque_nm[HAL_LEG_A] = 0;
+        torque_nm[HAL_LEG_B] = 0;
+    }
+    return fw->tel.state;
+}
+
+bool fw_drives_wanted(const fw_t *fw)
+{
+    return fw->tel.state == FW_STATE_IDLE || fw->tel.state == FW_STATE_WALK;
+}
+
+void fw_notify_missed_tick(fw_t *fw) { fw->missed_tick = true; }
+
+void fw_note_compute_us(fw_t *fw, uint32_t compute_us)
+{
+    fw->tel.last_compute_us = compute_us;
+    if (compute_us > fw->tel.max_compute_us) fw->tel.max_compute_us = compute_us;
+    if (compute_us > fw->cfg.tick_us && fw->tel.overruns < UINT32_MAX) fw->tel.overruns++;
+}
+
+fw_err_t fw_command(fw_t *fw, fw_cmd_t cmd)
+{
+    if (fw == NULL) return FW_ENULL;
+    fw_state_t st = fw->tel.state;
+    switch (cmd) {
+    case FW_CMD_WALK:
+        if (st != FW_STATE_IDLE) return FW_ESTATE;
+        fw->sat_run_ticks = 0;
+        fw->est.contact_ticks = 0;
+        fw->tel.state = FW_STATE_WALK;
+        return FW_OK;
+    case FW_CMD_STOP:
+        if (st != FW_STATE_WALK) return FW_ESTATE;
+        fw->tel.state = FW_STATE_IDLE;
+        fw->tel.u_nm[0] = 0;
+        fw->tel.u_nm[1] = 0;
+        return FW_OK;
+    case FW_CMD_REENABLE:
+        if (st != FW_STATE_FAULT) return FW_ESTATE;
+        fw->tel.state = FW_STATE_INIT;
+        fw->tel.fault_code = FW_FAULT_NONE;
+        fw->sat_run_ticks = 0;
+        return FW_OK;
+    }
+    return FW_ECMD;
+}
+
+void fw_get_telemetry(const fw_t *fw, fw_telemetry_t *out) { *out = fw->tel; }

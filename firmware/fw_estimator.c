@@ -1,0 +1,69 @@
+/* fw_estimator.c - joint state from hip encoders and IMU, stance leg bookkeeping and stance swap */
+/* SPDX-License-Identifier: MIT */
+#include "fw_estimator.h"
+
+#include "ctl.h"
+
+void fw_est_init(fw_est_t *est, int32_t stance_leg)
+{
+    est->stance_leg = (stance_leg == HAL_LEG_B) ? HAL_LEG_B : HAL_LEG_A;
+    est->contact_ticks = 0;
+    est->swaps = 0;
+    for (int i = 0; i < 3; i++) {
+        est->q_rad[i] = 0;
+        est->dq_rad_s[i] = 0;
+    }
+    est->s = 0;
+}
+
+int32_t fw_est_pick_stance(const hal_sensors_t *sensors)
+{
+    bool a = sensors->foot_contact[HAL_LEG_A], b = sensors->foot_contact[HAL_LEG_B];
+    if (a && !b) return HAL_LEG_A;
+    if (b && !a) return HAL_LEG_B;
+    /* phi = theta3 - theta_leg: the larger phi, the smaller theta_leg, the further
+     * forward that foot is relative to the hip: the leg just landed, the new stance. */
+    return (sensors->hip[HAL_LEG_B].angle_rad > sensors->hip[HAL_LEG_A].angle_rad) ? HAL_LEG_B : HAL_LEG_A;
+}
+
+/* theta_leg = theta3 - phi wrapped to [-pi, pi); exact when no wrap is needed, else
+ * wrapped through Q3.28 (one LSB of Q2.29 lost). */
+static q2_29_t leg_angle(q2_29_t theta3_rad, q2_29_t phi_rad)
+{
+    int64_t d = ((int64_t)theta3_rad - (int64_t)phi_rad); /* Q2.29, |d| < 8 */
+    if (d >= -(int64_t)FX_PI_Q2_29 && d < (int64_t)FX_PI_Q2_29) return (q2_29_t)d;
+    return fx_wrap_pi_q3_28((int32_t)ctl_round_shift64(d, 1u));
+}
+
+static void relabel(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *sn)
+{
+    int32_t st = est->stance_leg, sw = 1 - est->stance_leg;
+    q2_29_t th3 = sn->imu_pitch.angle_rad;
+    q5_26_t dth3 = sn->imu_pitch.rate_rad_s;
+    est->q_rad[0] = leg_angle(th3, sn->hip[st].angle_rad);   /* theta1 = theta3 - phi_st */
+    est->q_rad[1] = leg_angle(th3, sn->hip[sw].angle_rad);   /* theta2 = theta3 - phi_sw */
+    est->q_rad[2] = th3;
+    est->dq_rad_s[0] = fx_sub(dth3, sn->hip[st].rate_rad_s);
+    est->dq_rad_s[1] = fx_sub(dth3, sn->hip[sw].rate_rad_s);
+    est->dq_rad_s[2] = dth3;
+    est->s = ctl_phase(gait, est->q_rad[0]);
+}
+
+bool fw_est_update(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *sensors,
+                   uint32_t debounce_ticks, q1_30_t swap_phase_min)
+{
+    relabel(est, gait, sensors);
+    int32_t sw = 1 - est->stance_leg;
+    if (sensors->foot_contact[sw]) {
+        if (est->contact_ticks < UINT32_MAX) est->contact_ticks++;
+    } else {
+        est->contact_ticks = 0;
+    }
+    if (est->contact_ticks < debounce_ticks || est->s < swap_phase_min) return false;
+    /* the swing foot has landed: it becomes the stance leg (the impact relabelling) */
+    est->stance_leg = sw;
+    est->contact_ticks = 0;
+    if (est->swaps < UINT32_MAX) est->swaps++;
+    relabel(est, gait, sensors);
+    return true;
+}

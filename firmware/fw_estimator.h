@@ -1,0 +1,39 @@
+/* fw_estimator.h - joint state from hip encoders and IMU, stance leg bookkeeping and stance swap */
+/* SPDX-License-Identifier: MIT */
+#ifndef FW_ESTIMATOR_H
+#define FW_ESTIMATOR_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "../hal/hal.h"
+#include "../model/fx.h"
+#include "gait.h"
+
+typedef struct {
+    int32_t stance_leg;       /* HAL_LEG_A or HAL_LEG_B */
+    uint32_t contact_ticks;   /* consecutive ticks the swing foot's switch read true */
+    uint32_t swaps;
+    q2_29_t q_rad[3];         /* (theta1, theta2, theta3) */
+    q5_26_t dq_rad_s[3];
+    q1_30_t s;                /* phase of q (clamped) */
+} fw_est_t;
+
+/* Start with the given stance leg, counters zero. */
+void fw_est_init(fw_est_t *est, int32_t stance_leg);
+
+/* The stance leg to start walking on: the only foot in contact, else (both or neither)
+ * the leg with the larger encoder angle phi (its foot is further forward). */
+int32_t fw_est_pick_stance(const hal_sensors_t *sensors);
+
+/*
+ * theta1 = theta3 - phi_st, theta2 = theta3 - phi_sw (wrapped to [-pi, pi)), rates
+ * likewise (docs/controller.md, Sensing). Then the swap rule: when the swing foot's
+ * contact switch has read true for debounce_ticks consecutive ticks AND s >= swap_phase_min,
+ * the legs swap roles and q, dq, s are recomputed with the new labels. Returns true on
+ * a swap. Sensors must have been checked valid by the caller.
+ */
+bool fw_est_update(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *sensors,
+                   uint32_t debounce_ticks, q1_30_t swap_phase_min);
+
+#endif /* FW_ESTIMATOR_H */

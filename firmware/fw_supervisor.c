@@ -1,0 +1,63 @@
+/* fw_supervisor.c - the supervisor's checks: sensors, deadline, fall, torque limit */
+/* SPDX-License-Identifier: MIT */
+#include "fw_supervisor.h"
+
+static bool angle_ok(q2_29_t a) { return a >= -FX_PI_Q2_29 && a < FX_PI_Q2_29; }
+
+static uint32_t check_channel(const hal_channel_t *c, uint64_t stale_us)
+{
+    if (!c->valid || !angle_ok(c->angle_rad)) return FW_FAULT_SENSOR_INVALID;
+    if ((uint64_t)c->age_us > stale_us) return FW_FAULT_SENSOR_STALE;
+    return FW_FAULT_NONE;
+}
+
+uint32_t fw_sup_check_sensors(const fw_config_t *cfg, const hal_sensors_t *sensors)
+{
+    uint64_t stale_us = (uint64_t)cfg->stale_limit_ticks * (uint64_t)cfg->tick_us;
+    const hal_channel_t *ch[3] = {&sensors->hip[HAL_LEG_A], &sensors->hip[HAL_LEG_B], &sensors->imu_pitch};
+    uint32_t worst = FW_FAULT_NONE;
+    for (int i = 0; i < 3; i++) {
+        uint32_t f = check_channel(ch[i], stale_us);
+        if (f == FW_FAULT_SENSOR_INVALID) return f; /* invalid outranks stale */
+        if (f != FW_FAULT_NONE) worst = f;
+    }
+    if (!sensors->contact_valid) return FW_FAULT_SENSOR_INVALID;
+    if (worst != FW_FAULT_NONE) return worst;
+    if (sensors->drive_fault[HAL_LEG_A] != 0u || sensors->drive_fault[HAL_LEG_B] != 0u) return FW_FAULT_DRIVE;
+    return FW_FAULT_NONE;
+}
+
+uint32_t fw_sup_check_time(fw_t *fw, uint64_t now_us)
+{
+    uint32_t f = FW_FAULT_NONE;
+    if (fw->missed_tick) f = FW_FAULT_DEADLINE;
+    if (fw->have_last_now) {
+        /* more than 1.5 periods since the previous step: a tick was skipped; or time went back */
+        if (now_us < fw->last_now_us) f = FW_FAULT_DEADLINE;
+        else if (2u * (now_us - fw->last_now_us) > 3u * (uint64_t)fw->cfg.tick_us) f = FW_FAULT_DEADLINE;
+    }
+    fw->missed_tick = false;
+    fw->last_now_us = now_us;
+    fw->have_last_now = true;
+    return f;
+}
+
+uint32_t fw_sup_check_fall(const fw_config_t *cfg, const q2_29_t q_rad[3])
+{
+    if (fx_abs(q_rad[2]) > cfg->pitch_limit_rad) return FW_FAULT_FALL_PITCH;
+    /* hip height r cos(theta1) below ratio * r */
+    q1_30_t c = fx_cos(fx_convert(q_rad[0], 29u, 28u));
+    if (c < cfg->hip_height_min_ratio) return FW_FAULT_FALL_HEIGHT;
+    return FW_FAULT_NONE;
+}
+
+uint32_t fw_sup_check_torque(fw_t *fw, bool saturated)
+{
+    if (!saturated) {
+        fw->sat_run_ticks = 0;
+        return FW_FAULT_NONE;
+    }
+    if (fw->tel.saturated_ticks < UINT32_MAX) fw->tel.saturated_ticks++;
+    if (fw->sat_run_ticks < UINT32_MAX) fw->sat_run_ticks++;
+    return (fw->sat_run_ticks > fw->cfg.torque_limit_ticks) ? FW_FAULT_TORQUE_LIMIT : FW_FAULT_NONE;
+}

@@ -1,0 +1,11 @@
+/* gait_default.h - the gait the firmware walks by default (placeholder: the book gait) */
+/* SPDX-License-Identifier: MIT */
+/* Placeholder until biped-gait generates this file from a gait of our own. */
+#ifndef GAIT_DEFAULT_H
+#define GAIT_DEFAULT_H
+
+#include "gait_book.h"
+
+#define GAIT_DEFAULT_INITIALIZER GAIT_BOOK_INITIALIZER
+
+#endif /* GAIT_DEFAULT_H */
