@@ -28,7 +28,8 @@ typedef struct {
  * b(s) = sum_i alpha_i C(M,i) s^i (1-s)^(M-i), b' and b'' (docs/controller.md), by de
  * Casteljau on alpha, on its first differences (Q3.28) and its second differences
  * (Q5.26) with 64-bit lerps rounded to nearest. degree M in [3, GAIT_MAX_DEGREE]
- * (others: everything 0); s in [0, 1] Q1.30 (clamped). Error bound: tests/test_ctl_bezier.c.
+ * (others: everything 0); s in [0, 1] Q1.30 (clamped). Ranges: b' saturates beyond
+ * +-32 and b'' beyond +-256 (gaits stay far inside). Error bound: tests/test_ctl_bezier.c.
  */
 void ctl_bezier_eval(const q2_29_t alpha_rad[GAIT_MAX_DEGREE + 1], int32_t degree, q1_30_t s,
                      ctl_bezier_t *out);

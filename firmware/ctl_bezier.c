@@ -21,6 +21,15 @@ static int32_t lerp(int32_t a, int32_t b, q1_30_t s)
     return (int32_t)((int64_t)a + step);      /* between a and b: fits */
 }
 
+/* round(x * k / 2^shift) saturated to int32, k a small integer (M or M (M-1)). */
+static int32_t scale_int(int32_t x, int32_t k, unsigned shift)
+{
+    int64_t r = ctl_round_shift64((int64_t)x * (int64_t)k, shift);
+    if (r > INT32_MAX) return INT32_MAX;
+    if (r < INT32_MIN) return INT32_MIN;
+    return (int32_t)r;
+}
+
 /* de Casteljau over pts[0..n] (n <= GAIT_MAX_DEGREE), constant loop bounds. */
 static int32_t casteljau(int32_t pts[CTL_NPTS], int32_t n, q1_30_t s)
 {
@@ -62,9 +71,9 @@ void ctl_bezier_eval(const q2_29_t alpha_rad[GAIT_MAX_DEGREE + 1], int32_t degre
     int32_t m = degree;
     out->b_rad = casteljau(p0, m, s);
     /* M * (Q3.28) -> Q5.26: multiply by M, drop 2 bits */
-    out->db_ds_rad = fx_mul(casteljau(p1, m - 1, s), m, 2u);
+    out->db_ds_rad = scale_int(casteljau(p1, m - 1, s), m, 2u);
     /* M (M-1) * (Q5.26) -> Q8.23: drop 3 bits */
-    out->d2b_ds2_rad = fx_mul(casteljau(p2, m - 2, s), m * (m - 1), 3u);
+    out->d2b_ds2_rad = scale_int(casteljau(p2, m - 2, s), m * (m - 1), 3u);
 }
 
 q1_30_t ctl_phase(const gait_fx_t *gait, q2_29_t theta1_rad)
