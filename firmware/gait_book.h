@@ -16,7 +16,7 @@
 
 #include "gait.h"
 
-#define GAIT_BOOK_INITIALIZER                                                             \
+#define GAIT_BOOK_INIT                                                             \
     {                                                                                     \
         .degree = 5,                                                                      \
         .alpha_rad = {                                                                    \

@@ -6,6 +6,6 @@
 
 #include "gait_book.h"
 
-#define GAIT_DEFAULT_INITIALIZER GAIT_BOOK_INITIALIZER
+#define GAIT_DEFAULT_INIT GAIT_BOOK_INIT
 
 #endif /* GAIT_DEFAULT_H */

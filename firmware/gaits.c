@@ -5,5 +5,5 @@
 #include "gait_book.h"
 #include "gait_default.h"
 
-const gait_fx_t GAIT_BOOK = GAIT_BOOK_INITIALIZER;
-const gait_fx_t GAIT_DEFAULT = GAIT_DEFAULT_INITIALIZER;
+const gait_fx_t GAIT_BOOK = GAIT_BOOK_INIT;
+const gait_fx_t GAIT_DEFAULT = GAIT_DEFAULT_INIT;
