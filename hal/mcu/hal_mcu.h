@@ -1,0 +1,37 @@
+/* hal_mcu.h - what the MCU backend adds to hal.h: sensor injection, the torque latch, a tick limit for emulation */
+/* SPDX-License-Identifier: MIT */
+#ifndef HAL_MCU_H
+#define HAL_MCU_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "../hal.h"
+
+/*
+ * The MCU backend of hal.h (hal/mcu/hal_mcu.c):
+ *  - SysTick, from the core clock, interrupts at the control rate; the handler counts ticks.
+ *    hal_wait_next_tick() sleeps in wfi until the count moves; it returns HAL_ERR_TIMEOUT when
+ *    the tick had already come before the call (the previous step overran its period).
+ *  - hal_time_now_us() = ticks * period + the part of the period SysTick has counted down.
+ *  - Sensors and torques: the backend holds one sensor snapshot and one torque latch. On the
+ *    emulator the test images fill the snapshot with hal_mcu_set_sensors() (processor in the
+ *    loop); on a board the drive link (bxCAN replies, hal/mcu/bxcan.c) is where it would be
+ *    filled, which is not wired up yet (docs/mcu.md). Until a snapshot is set every channel
+ *    reads valid = false.
+ * The period must satisfy cpu_hz / 1e6 * period_us <= 2^24 (SysTick is 24 bits): at 168 MHz
+ * the longest period is 99864 us; hal_init() returns HAL_ERR_ARG beyond.
+ */
+
+/* Replace the sensor snapshot hal_read_sensors() returns. */
+void hal_mcu_set_sensors(const hal_sensors_t *sensors);
+/* The torques last accepted by hal_write_torques() (0 while disabled). */
+void hal_mcu_get_torques(q9_22_t torque_nm[HAL_NLEGS]);
+/* Emulation: hal_wait_next_tick() returns HAL_ERR_STOP after this many ticks (0 = never). */
+void hal_mcu_set_tick_limit(uint32_t ticks);
+/* Ticks since hal_init(), deadline misses, faults reported so far. */
+uint32_t hal_mcu_ticks(void);
+uint32_t hal_mcu_missed_ticks(void);
+uint32_t hal_mcu_fault_count(void);
+
+#endif /* HAL_MCU_H */

@@ -1,0 +1,31 @@
+/* mcu_board.h - what each board file provides: its clock, its init, its emergency stop of the drives */
+/* SPDX-License-Identifier: MIT */
+#ifndef MCU_BOARD_H
+#define MCU_BOARD_H
+
+#include <stdint.h>
+
+/*
+ * One board file is linked per image (hal/mcu/board_<board>.c):
+ *   board_stm32f405.c  STM32F405 (Cortex-M4F), QEMU netduinoplus2 and the real chip;
+ *   board_mps2.c       Arm MPS2 AN385 (Cortex-M3, no FPU), QEMU mps2-an385.
+ * MCU_EMULATED (set by linker/mcu.mk for the QEMU images) skips what QEMU does not model:
+ * netduinoplus2's RCC is a stub that reads 0, so waiting for HSERDY/PLLRDY would never end.
+ */
+
+/* Core clock after mcu_board_init() (Hz); SysTick runs from it. */
+uint32_t mcu_board_cpu_hz(void);
+/* Clocks, flash wait states, pins. Called by Reset_Handler before main(). */
+void mcu_board_init(void);
+/* Torque off now: called from fault handlers, so it must not block, wait or fault. */
+void mcu_board_drives_off(void);
+/* Number of external interrupt lines of the part (size of the vector table). */
+#if defined(MCU_BOARD_STM32F405)
+#define MCU_BOARD_NUM_IRQ 82
+#elif defined(MCU_BOARD_MPS2)
+#define MCU_BOARD_NUM_IRQ 32
+#else
+#error "define MCU_BOARD_STM32F405 or MCU_BOARD_MPS2 (linker/mcu.mk does)"
+#endif
+
+#endif /* MCU_BOARD_H */

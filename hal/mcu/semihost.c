@@ -1,0 +1,89 @@
+/* semihost.c - ARM semihosting calls and our own integer formatting (no printf, no C library) */
+/* SPDX-License-Identifier: MIT */
+#include "semihost.h"
+
+#include <stddef.h>
+
+#include "mcu_regs.h"
+
+#define SH_SYS_WRITE0 0x04
+#define SH_SYS_EXIT_EXTENDED 0x20
+#define SH_ADP_STOPPED_APPLICATION_EXIT 0x20026u
+
+#ifdef MCU_SEMIHOST
+/* r0 = operation, r1 = argument block; `bkpt 0xab` in Thumb state. */
+static int32_t sh_call(int32_t op, const void *arg)
+{
+    register int32_t r0 __asm__("r0") = op;
+    register const void *r1 __asm__("r1") = arg;
+    __asm__ volatile("bkpt 0xab" : "+r"(r0) : "r"(r1) : "memory");
+    return r0;
+}
+#endif
+
+void semihost_puts(const char *s)
+{
+#ifdef MCU_SEMIHOST
+    (void)sh_call(SH_SYS_WRITE0, s);
+#else
+    (void)s;
+#endif
+}
+
+void semihost_put_u64(uint64_t v)
+{
+    char buf[21]; /* 2^64 - 1 has 20 digits */
+    size_t i = sizeof buf - 1;
+    buf[i] = '\0';
+    do {
+        buf[--i] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v != 0u && i > 0u);
+    semihost_puts(&buf[i]);
+}
+
+void semihost_put_u32(uint32_t v)
+{
+    char buf[11];
+    size_t i = sizeof buf - 1;
+    buf[i] = '\0';
+    do {
+        buf[--i] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v != 0u && i > 0u);
+    semihost_puts(&buf[i]);
+}
+
+void semihost_put_i32(int32_t v)
+{
+    if (v < 0) {
+        semihost_puts("-");
+        semihost_put_u32(0u - (uint32_t)v); /* also right for INT32_MIN */
+    } else {
+        semihost_put_u32((uint32_t)v);
+    }
+}
+
+void semihost_put_hex32(uint32_t v)
+{
+    static const char digits[] = "0123456789abcdef";
+    char buf[11];
+    buf[0] = '0';
+    buf[1] = 'x';
+    for (unsigned k = 0; k < 8u; k++)
+        buf[2u + k] = digits[(v >> (28u - 4u * k)) & 0xFu];
+    buf[10] = '\0';
+    semihost_puts(buf);
+}
+
+void semihost_exit(int32_t status)
+{
+#ifdef MCU_SEMIHOST
+    const uint32_t block[2] = {SH_ADP_STOPPED_APPLICATION_EXIT, (uint32_t)status};
+    (void)sh_call(SH_SYS_EXIT_EXTENDED, block);
+#else
+    (void)status;
+#endif
+    for (;;) /* no debugger, or it ignored the exit: park the core */
+        mcu_wfi();
+}

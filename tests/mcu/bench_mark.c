@@ -1,0 +1,13 @@
+/* bench_mark.c - bench_begin()/bench_end(): empty marker functions for the instruction-counting plugin */
+/* SPDX-License-Identifier: MIT */
+#include "bench_mark.h"
+
+__attribute__((noinline, noipa)) void bench_begin(void)
+{
+    __asm__ volatile("" ::: "memory");
+}
+
+__attribute__((noinline, noipa)) void bench_end(void)
+{
+    __asm__ volatile("" ::: "memory");
+}

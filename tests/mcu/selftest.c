@@ -1,0 +1,93 @@
+/* selftest.c - MCU image that checks the startup and the HAL backend on the emulator: .data/.bss, FPU, SysTick ticks, time */
+/* SPDX-License-Identifier: MIT */
+#include <stdint.h>
+
+#include "hal_mcu.h"
+#include "semihost.h"
+
+/* Reset_Handler must have copied this from flash and zeroed that. */
+static volatile uint32_t s_data_word = 0xC0FFEE11u;
+static volatile uint32_t s_bss_words[4];
+
+static int fail(const char *what, uint32_t got)
+{
+    semihost_puts("selftest: FAIL: ");
+    semihost_puts(what);
+    semihost_puts(" (got ");
+    semihost_put_u32(got);
+    semihost_puts(")\n");
+    return 1;
+}
+
+#ifdef __ARM_FP
+/* One single-precision operation: faults (NOCP, exit 103) unless startup enabled the FPU. */
+static uint32_t fpu_probe(uint32_t x)
+{
+    volatile float f = (float)x;
+    f = f * 0.5f;
+    return (uint32_t)f;
+}
+#endif
+
+#define SELFTEST_TICKS 50u
+#define SELFTEST_PERIOD_US 1000u
+
+int main(void)
+{
+    if (s_data_word != 0xC0FFEE11u)
+        return fail(".data not copied", s_data_word);
+    for (unsigned i = 0; i < 4u; i++)
+        if (s_bss_words[i] != 0u)
+            return fail(".bss not zeroed", s_bss_words[i]);
+#ifdef __ARM_FP
+    if (fpu_probe(84u) != 42u)
+        return fail("FPU result", fpu_probe(84u));
+#endif
+    if (hal_init(50u) != HAL_ERR_ARG || hal_init(200000u) != HAL_ERR_ARG)
+        return fail("hal_init accepted a period out of 100..100000 us", 0u);
+    if (hal_init(SELFTEST_PERIOD_US) != HAL_OK)
+        return fail("hal_init(1000)", 0u);
+    hal_mcu_set_tick_limit(SELFTEST_TICKS);
+    uint64_t prev_us = hal_time_now_us();
+    uint32_t waits = 0;
+    hal_err_t rc;
+    while ((rc = hal_wait_next_tick()) == HAL_OK || rc == HAL_ERR_TIMEOUT) {
+        const uint64_t now_us = hal_time_now_us();
+        if (now_us < prev_us)
+            return fail("time went backwards at wait", waits);
+        /* right after a tick the time is within one period of ticks * period */
+        const uint64_t tick_us = (uint64_t)hal_mcu_ticks() * SELFTEST_PERIOD_US;
+        if (now_us < tick_us || now_us >= tick_us + SELFTEST_PERIOD_US)
+            return fail("time does not match the tick count, wait", waits);
+        prev_us = now_us;
+        waits++;
+        if (waits > 2u * SELFTEST_TICKS)
+            return fail("tick limit not honoured", waits);
+    }
+    if (rc != HAL_ERR_STOP)
+        return fail("wait ended without HAL_ERR_STOP", (uint32_t)-rc);
+    if (waits != SELFTEST_TICKS)
+        return fail("number of ticks waited", waits);
+    const q9_22_t t_nm[2] = {FX_Q9_22(1.5), FX_Q9_22(-2.0)};
+    if (hal_write_torques(t_nm) != HAL_ERR_STATE)
+        return fail("torques accepted while disabled", 0u);
+    (void)hal_drives_enable(true);
+    q9_22_t got[2];
+    if (hal_write_torques(t_nm) != HAL_OK)
+        return fail("torques refused while enabled", 0u);
+    hal_mcu_get_torques(got);
+    if (got[0] != t_nm[0] || got[1] != t_nm[1])
+        return fail("torque latch", (uint32_t)got[0]);
+    (void)hal_drives_enable(false);
+    hal_mcu_get_torques(got);
+    if (got[0] != 0 || got[1] != 0)
+        return fail("torque not zeroed on disable", (uint32_t)got[0]);
+    semihost_puts("selftest: ok ticks=");
+    semihost_put_u32(waits);
+    semihost_puts(" time_us=");
+    semihost_put_u64(prev_us);
+    semihost_puts(" missed=");
+    semihost_put_u32(hal_mcu_missed_ticks());
+    semihost_puts("\n");
+    return 0;
+}
