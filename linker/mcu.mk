@@ -24,7 +24,7 @@ MCU_BOARDSRC_m3     := hal/mcu/board_mps2.c
 # the control path: fixed point only (no C library headers either: -nostdinc + GCC's own)
 MCU_CTL_SRCS := $(sort $(filter-out model/model_fx_conv.c,$(wildcard model/fx*.c model/model_fx*.c)) $(wildcard firmware/*.c))
 MCU_HAL_SRCS := hal/mcu/startup.c hal/mcu/hal_mcu.c hal/mcu/semihost.c hal/mcu/mcu_mem.c
-MCU_CFLAGS := $(WARN) $(INC) -Ihal/mcu -O2 -g -ffreestanding -fno-common -ffunction-sections -fdata-sections \
+MCU_CFLAGS := $(WARN) $(INC) -Ihal/mcu -Itests/mcu -O2 -g -ffreestanding -fno-common -ffunction-sections -fdata-sections \
               -fstack-usage -fno-tree-loop-distribute-patterns -nostdinc -isystem $(MCU_GCCINC)
 MCU_LDFLAGS := -nostdlib -Wl,--gc-sections -Llinker -Wl,--fatal-warnings
 # the float/double twin (host_sim/ref_ctl.c) needs <math.h>'s prototypes; tests/mcu/twin_libm.c defines them
@@ -42,7 +42,7 @@ MCU_IMAGES_HW := $(if $(HAVE_FW),control)
 # sources per image (besides the HAL and board)
 MCU_SRC_selftest      := tests/mcu/selftest.c
 MCU_SRC_faulttest     := tests/mcu/faulttest.c
-MCU_SRC_pil_qddot     := tests/mcu/pil_qddot.c $(MCU_BUILD)/gen/pil_qddot_vec.c $(MCU_CTL_SRCS)
+MCU_SRC_pil_qddot     := tests/mcu/pil_qddot.c $(MCU_CTL_SRCS)
 MCU_SRC_pil_qddot_bad := tests/mcu/pil_qddot.c $(MCU_BUILD)/gen/pil_qddot_bad.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_qddot   := tests/mcu/bench_qddot.c tests/mcu/bench_mark.c $(MCU_CTL_SRCS)
 MCU_SRC_pil_fw        := tests/mcu/pil_fw.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)

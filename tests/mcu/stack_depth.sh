@@ -1,0 +1,48 @@
+#!/bin/sh
+# stack_depth.sh - worst-case stack depth from a root function: -fstack-usage frames (.su) + the call graph from objdump
+# usage: stack_depth.sh IMAGE.elf ROOT SU_DIR   -> "stack ROOT BYTES path a>b>c"; exit 1 on recursion,
+# an indirect call, a dynamic frame, or a frame that cannot be determined.
+set -u
+[ $# -eq 3 ] || { echo "usage: stack_depth.sh IMAGE.elf ROOT SU_DIR" >&2; exit 2; }
+elf=$1; root=$2; sudir=$3
+[ -f "$elf" ] || { echo "stack_depth: no image '$elf'" >&2; exit 2; }
+tmp=$(mktemp); trap 'rm -f "$tmp"' EXIT
+# frames from the compiler: "file:line:col:name<TAB>bytes<TAB>static|dynamic|dynamic,bounded"
+find "$sudir" -name '*.su' -exec cat {} + 2>/dev/null | awk -F'\t' '{ n = split($1, a, ":"); print "SU", a[n], $2, $3 }' >"$tmp"
+arm-none-eabi-objdump -d --no-show-raw-insn "$elf" >>"$tmp"
+awk -v root="$root" '
+$1 == "SU" { f = $2; if (!(f in su) || $3 + 0 > su[f]) su[f] = $3 + 0; if ($4 ~ /dynamic/ && $4 !~ /bounded/) dyn[f] = 1; next }
+/^[0-9a-f]+ <[^>]+>:$/ { fn = $2; gsub(/[<>:]/, "", fn); est[fn] = 0; next }
+fn != "" && NF >= 2 {
+    op = $2
+    # frame estimate from the prologue for code without a .su (libgcc): push/stmdb, vpush, sub sp
+    if (op ~ /^(push|stmdb)/ || op ~ /^vpush/) { r = $0; sub(/^[^{]*\{/, "", r); sub(/\}.*/, "", r)
+        k = split(r, regs, ","); w = 0
+        for (i = 1; i <= k; i++) { if (regs[i] ~ /-/) { split(regs[i], ab, "-"); gsub(/[^0-9]/, "", ab[1]); gsub(/[^0-9]/, "", ab[2]); w += ab[2] - ab[1] + 1 } else w++ }
+        est[fn] += (op ~ /^vpush/ && r ~ /d/) ? 8 * w : 4 * w }
+    if (op ~ /^sub/ && $0 ~ /sp, (sp, )?#/) { m = $0; sub(/.*#/, "", m); est[fn] += m + 0 }
+    if (op ~ /^blx/ && $3 ~ /^r[0-9]/) indirect[fn] = 1
+    if ((op ~ /^bl/ || op ~ /^b(\.w|eq|ne|cs|cc|mi|pl|hi|ls|ge|lt|gt|le)?(\.w)?$/) && $0 ~ /<[^>+]+>$/) {
+        t = $0; sub(/.*</, "", t); sub(/>$/, "", t)
+        if (t != fn) { key = fn SUBSEP t; if (!(key in edge)) { edge[key] = 1; kind[key] = (op ~ /^bl/) ? "call" : "tail"; ncallee[fn]++; callee[fn, ncallee[fn]] = t } }
+    }
+}
+function frame(f) { return (f in su) ? su[f] : est[f] }
+function depth(f,    i, t, d, best, bp) {
+    if (f in memo) return memo[f]
+    if (f in onpath) { print "stack_depth: recursion through " f > "/dev/stderr"; bad = 1; return 0 }
+    if (f in indirect) { print "stack_depth: indirect call in " f > "/dev/stderr"; bad = 1 }
+    if (f in dyn) { print "stack_depth: dynamic stack frame in " f > "/dev/stderr"; bad = 1 }
+    if (!(f in su) && !(f in est)) { print "stack_depth: no frame size for " f > "/dev/stderr"; bad = 1 }
+    onpath[f] = 1; best = frame(f); bp = f
+    for (i = 1; i <= ncallee[f]; i++) {
+        t = callee[f, i]; d = depth(t)
+        d += (kind[f, t] == "call") ? frame(f) : 0
+        if (d > best) { best = d; bp = f ">" path[t] }
+    }
+    delete onpath[f]; memo[f] = best; path[f] = bp; return best
+}
+END {
+    if (!(root in est)) { print "stack_depth: no function " root " in the image" > "/dev/stderr"; exit 2 }
+    d = depth(root); printf "stack %s %d path %s\n", root, d, path[root]; exit bad ? 1 : 0
+}' "$tmp"
