@@ -28,16 +28,18 @@ MCU_CFLAGS := $(WARN) $(INC) -Ihal/mcu -Itests/mcu -O2 -g -ffreestanding -fno-co
               -fstack-usage -fno-tree-loop-distribute-patterns -nostdinc -isystem $(MCU_GCCINC)
 MCU_LDFLAGS := -nostdlib -Wl,--gc-sections -Llinker -Wl,--fatal-warnings
 # the float/double twin (host_sim/ref_ctl.c) needs <math.h>'s prototypes; tests/mcu/twin_libm.c defines them
-MCU_TWIN_CFLAGS := $(filter-out -nostdinc,$(MCU_CFLAGS)) -Itests/mcu/include
+MCU_TWIN_CFLAGS := $(MCU_CFLAGS) -Itests/mcu/include
+MCU_TWIN_DEFS_m4f := -DREF_CTL_FLOAT -DREF_CTL_NO_FINITE_TIME
+MCU_TWIN_DEFS_m3  := -DREF_CTL_NO_FINITE_TIME
 
 HAVE_MODEL_FX := $(wildcard model/model_fx.c)
-HAVE_FW       := $(wildcard firmware/fw.h)
 HAVE_REF_CTL  := $(wildcard host_sim/ref_ctl.c)
 
 # images built for every emulated variant; the hardware variant gets the control image only
+# (fw_step images - pil_fw, bench_fw, control - follow once firmware/fw.h is in main; not yet wired)
 MCU_IMAGES := selftest faulttest $(if $(HAVE_MODEL_FX),pil_qddot pil_qddot_bad bench_qddot) \
-              $(if $(HAVE_FW),pil_fw pil_fw_bad bench_fw control) $(if $(HAVE_REF_CTL),bench_ref)
-MCU_IMAGES_HW := $(if $(HAVE_FW),control)
+              $(if $(HAVE_REF_CTL),bench_ref)
+MCU_IMAGES_HW :=
 
 # sources per image (besides the HAL and board)
 MCU_SRC_selftest      := tests/mcu/selftest.c
