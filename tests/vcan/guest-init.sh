@@ -1,0 +1,26 @@
+#!/bin/busybox sh
+# guest-init.sh - /init of the vcan test guest: modules, vcan0, host root over 9p, run the command, power off
+# SPDX-License-Identifier: MIT
+/bin/busybox --install -s /bin
+export PATH=/bin
+mount -t proc proc /proc
+mount -t sysfs sys /sys
+mount -t devtmpfs dev /dev
+for m in $(cat /mods/order); do
+    insmod "/mods/$m" || echo "guest: insmod $m failed"
+done
+ip link set up lo
+ip link add dev vcan0 type vcan && ip link set up vcan0 || echo "guest: could not create vcan0"
+run=$(sed -n 's/.*biped_run=\([^ ]*\).*/\1/p' /proc/cmdline)
+if mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144,cache=loose hostroot /host; then
+    mount --bind /proc /host/proc
+    mount --bind /sys /host/sys
+    mount --bind /dev /host/dev
+    mount -t tmpfs tmp /host/dev/shm 2>/dev/null
+    chroot /host /bin/sh "$run/cmd.sh"
+    echo $? >/host"$run/status.part" && mv /host"$run/status.part" /host"$run/status"
+    sync
+else
+    echo "guest: mounting the host root over 9p failed"
+fi
+poweroff -f
