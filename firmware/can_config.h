@@ -1,0 +1,60 @@
+/* can_config.h - the CAN bus configuration both ends share: IDs, per-joint wire ranges, timeouts */
+/* SPDX-License-Identifier: MIT */
+#ifndef CAN_CONFIG_H
+#define CAN_CONFIG_H
+
+/*
+ * One place for everything the host (hal/socketcan) and the drives (host_sim/drive.c,
+ * or a real drive's own configuration) must agree on. docs/can.md has the frame table.
+ *
+ * Wire ranges (the drive protocol's per-drive configuration, docs/can.md):
+ *   p  +-12.5 rad      16 bits   LSB 25/65535   = 3.81e-4 rad
+ *   v  +-50 rad/s      12 bits   LSB 100/4095   = 0.0244 rad/s
+ *   kp 0..500 N m/rad  12 bits   LSB 500/4095   = 0.122
+ *   kd 0..5 N m s/rad  12 bits   LSB 5/4095     = 1.22e-3
+ *   t  +-65 N m        12 bits   LSB 130/4095   = 0.0317 N m
+ * The torque range is the AK10-9's peak (+-65 N m), the controller's u_max
+ * (docs/controller.md): the book gait needs |u| <= 52 N m, so a torque the controller
+ * can ask for is never clipped by the wire, and one LSB is 0.05 % of the range.
+ * Both hips use the same ranges (CAN_CFG_JOINT_RANGES, one entry per joint).
+ * All bounds must be exact binary fractions so the fixed-point scaling is exact.
+ */
+#define CAN_CFG_P_MIN_RAD (-12.5)
+#define CAN_CFG_P_MAX_RAD 12.5
+#define CAN_CFG_V_MIN_RAD_S (-50.0)
+#define CAN_CFG_V_MAX_RAD_S 50.0
+#define CAN_CFG_KP_MIN_NM_PER_RAD 0.0
+#define CAN_CFG_KP_MAX_NM_PER_RAD 500.0
+#define CAN_CFG_KD_MIN_NM_S_PER_RAD 0.0
+#define CAN_CFG_KD_MAX_NM_S_PER_RAD 5.0
+#define CAN_CFG_T_MIN_NM (-65.0)
+#define CAN_CFG_T_MAX_NM 65.0
+
+/* 11-bit identifiers. Drives take 1..0x7F; all replies go to the master ID. */
+#define CAN_CFG_ID_MASTER 0x000u   /* replies, drive -> host (b0 names the drive) */
+#define CAN_CFG_ID_DRIVE_A 0x001u  /* left hip, HAL_LEG_A */
+#define CAN_CFG_ID_DRIVE_B 0x002u  /* right hip, HAL_LEG_B */
+#define CAN_CFG_ID_IMU 0x080u      /* torso IMU, firmware/can_imu.h (outside the drive range) */
+#define CAN_CFG_NDRIVES 2
+
+/* Control period and the fault policy's limits (hal/socketcan/can_policy.h). */
+#define CAN_CFG_TICK_US 1000u
+#define CAN_CFG_STALE_DEGRADE_TICKS 3u   /* misses in a row -> degrade (zero torque) */
+#define CAN_CFG_SAFE_AFTER_US 20000u     /* no reply for this long -> safe state */
+/* Drive side: no valid command for this long -> limp (host_sim/drive.h). */
+#define CAN_CFG_DRIVE_TIMEOUT_US 25000u
+
+#if CAN_CFG_ID_DRIVE_A == 0 || CAN_CFG_ID_DRIVE_A > 0x7F || CAN_CFG_ID_DRIVE_B == 0 || CAN_CFG_ID_DRIVE_B > 0x7F
+#error "drive IDs must be in 1..0x7F"
+#endif
+#if CAN_CFG_ID_DRIVE_A == CAN_CFG_ID_DRIVE_B
+#error "the two drives need different IDs"
+#endif
+#if CAN_CFG_ID_IMU <= 0x7F || CAN_CFG_ID_IMU > 0x7FF
+#error "the IMU ID must be an 11-bit ID outside the drive range"
+#endif
+#if CAN_CFG_SAFE_AFTER_US >= CAN_CFG_DRIVE_TIMEOUT_US
+#error "the host must give up before the drives time out (the drive timeout is the backstop)"
+#endif
+
+#endif /* CAN_CONFIG_H */
