@@ -15,12 +15,17 @@
  *           = the q2_29 value >> 8 (rounded)
  *   b3..b5  pitch rate, int24 big-endian, LSB 2^-18 rad/s (+-32 rad/s) = q5_26 >> 8
  *   b6      counter (bits 7..4, +1 mod 16 per frame) | status (bits 3..0):
- *           bit 0 CAN_IMU_STATUS_INVALID (the IMU has no trustworthy value), 1..3 zero
+ *           bit 0 CAN_IMU_STATUS_INVALID (the IMU has no trustworthy value),
+ *           bit 1 foot contact switch of leg A, bit 2 of leg B (the torso node reads
+ *           the two switches), bit 3 CAN_IMU_STATUS_CONTACT_VALID
  *   b7      CRC-8/SAE-J1850 (poly 0x1D, init 0xFF, xorout 0xFF, no reflection) over
  *           the ID as two bytes (id >> 8, id & 0xFF) then b0..b6: a frame copied
  *           under another ID fails the check.
  */
 #define CAN_IMU_STATUS_INVALID 0x1u
+#define CAN_IMU_STATUS_CONTACT_A 0x2u
+#define CAN_IMU_STATUS_CONTACT_B 0x4u
+#define CAN_IMU_STATUS_CONTACT_VALID 0x8u
 
 typedef struct {
     q2_29_t pitch_rad;

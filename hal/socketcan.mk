@@ -1,0 +1,37 @@
+# socketcan.mk - the SocketCAN backend (libhalcan.a), the controller-side program biped-fwcan, its tests, make fuzz
+# The Makefile's generic rules compile every .c into $(BUILD)/<variant>/obj; this links them.
+
+HALCAN_SRCS := $(sort $(filter-out hal/socketcan/main_%.c,$(wildcard hal/socketcan/*.c)))
+
+define HALCAN_VARIANT
+$(1)_HALCAN_OBJS := $$(patsubst %.c,$$($(1)_OBJ)/%.o,$(HALCAN_SRCS))
+$(BUILD)/$(1)/libhalcan.a: $$($(1)_HALCAN_OBJS)
+	@mkdir -p $$(@D)
+	@rm -f $$@
+	ar rcs $$@ $$^
+# libhalcan twice: libcore's firmware calls hal_* (resolved by the second pass)
+$(BUILD)/$(1)/biped-fwcan: $$($(1)_OBJ)/hal/socketcan/main_fwcan.o $(BUILD)/$(1)/libhalcan.a $(BUILD)/$(1)/libhost.a $(BUILD)/$(1)/libcore.a
+	$$(CC_$(1)) $$(LDFLAGS_$(1)) -o $$@ $$< $(BUILD)/$(1)/libhalcan.a $(BUILD)/$(1)/libhost.a $(BUILD)/$(1)/libcore.a $(BUILD)/$(1)/libhalcan.a $(LDLIBS_HOST)
+$(BUILD)/$(1)/tests/test_can_policy: $$($(1)_OBJ)/tests/test_can_policy.o $(BUILD)/$(1)/libhalcan.a $$($(1)_LIBS)
+	@mkdir -p $$(@D)
+	$$(CC_$(1)) $$(LDFLAGS_$(1)) -o $$@ $$< $(BUILD)/$(1)/libhalcan.a $$($(1)_LIBS) $(LDLIBS_TEST)
+endef
+$(eval $(call HALCAN_VARIANT,host))
+$(eval $(call HALCAN_VARIANT,asan))
+
+TEST_DEPS += $(BUILD)/host/biped-fwcan $(BUILD)/asan/biped-fwcan
+
+# --- make fuzz: libFuzzer on every decoder of bus bytes (tests/fuzz/fuzz_*.c) ---------
+FUZZ_SECS ?= 60
+FUZZ_SRCS := $(sort $(wildcard tests/fuzz/fuzz_*.c))
+FUZZ_BINS := $(patsubst tests/fuzz/%.c,$(BUILD)/fuzz/%,$(FUZZ_SRCS))
+FUZZ_LIB_SRCS := firmware/can_proto.c firmware/can_imu.c hal/socketcan/can_policy.c host_sim/drive.c
+FUZZ_CFLAGS := $(WARN) $(INC) $(HOST_DEFS) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+$(BUILD)/fuzz/%: tests/fuzz/%.c $(FUZZ_LIB_SRCS)
+	@mkdir -p $(@D)
+	$(CLANG) $(FUZZ_CFLAGS) -o $@ $^ -lm
+.PHONY: fuzz fuzz-build
+fuzz-build: $(FUZZ_BINS)
+fuzz: $(FUZZ_BINS)
+	@for f in $(FUZZ_BINS); do echo "fuzz: $$f for $(FUZZ_SECS) s"; mkdir -p $(BUILD)/fuzz/corpus-$$(basename $$f); \
+	  $$f -max_total_time=$(FUZZ_SECS) -print_final_stats=1 $(BUILD)/fuzz/corpus-$$(basename $$f) || exit 1; done

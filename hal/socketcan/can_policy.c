@@ -1,0 +1,165 @@
+/* can_policy.c - validation, newest reply per drive, stale/degrade/safe fault policy (pure, unit-tested) */
+/* SPDX-License-Identifier: MIT */
+#include "can_policy.h"
+
+#include "can_config.h"
+
+void can_policy_config_default(can_policy_config_t *cfg)
+{
+    cfg->drive_id[0] = CAN_CFG_ID_DRIVE_A;
+    cfg->drive_id[1] = CAN_CFG_ID_DRIVE_B;
+    cfg->master_id = CAN_CFG_ID_MASTER;
+    cfg->stale_degrade_ticks = CAN_CFG_STALE_DEGRADE_TICKS;
+    cfg->safe_after_us = CAN_CFG_SAFE_AFTER_US;
+}
+
+void can_policy_init(can_policy_t *p, const can_policy_config_t *cfg, uint64_t now_us)
+{
+    *p = (can_policy_t){0};
+    p->cfg = *cfg;
+    p->start_us = now_us;
+}
+
+can_proto_err_t can_policy_rx(can_policy_t *p, const can_frame8_t *f, uint64_t rx_us)
+{
+    p->st.rx_frames++;
+    if ((f->id & CAN_PROTO_SFF_MASK) == p->cfg.master_id) {
+        unsigned i = 0;
+        can_proto_err_t e = can_proto_check_reply(f, p->cfg.master_id, p->cfg.drive_id, CAN_POLICY_NDRIVES, &i);
+        if (e == CAN_PROTO_EDLC) p->st.bad_dlc++;
+        if (e == CAN_PROTO_EID) p->st.bad_id++;
+        if (e == CAN_PROTO_EDRIVE) p->st.bad_drive++;
+        if (e != CAN_PROTO_OK) return e;
+        can_proto_unpack_reply(&CAN_PROTO_JOINT_RANGES[i], f->data, &p->last[i]);
+        p->have[i] = p->fresh[i] = true;
+        p->last_rx_us[i] = rx_us;
+        p->st.rx_replies++;
+        return CAN_PROTO_OK;
+    }
+    if ((f->id & CAN_PROTO_SFF_MASK) == CAN_CFG_ID_IMU) {
+        can_proto_err_t e = can_imu_rx(&p->imu_rx, f, &p->imu);
+        if (e == CAN_PROTO_EDLC) p->st.bad_dlc++;
+        if (e == CAN_PROTO_EID) p->st.bad_id++;
+        if (e == CAN_PROTO_ECRC) p->st.bad_crc++;
+        if (e == CAN_PROTO_ESTALE) p->st.imu_repeat++;
+        if (e != CAN_PROTO_OK) return e;
+        p->have_imu = p->imu_fresh = true;
+        p->imu_rx_us = rx_us;
+        p->st.rx_imu++;
+        return CAN_PROTO_OK;
+    }
+    p->st.bad_id++;
+    return CAN_PROTO_EID;
+}
+
+void can_policy_go_safe(can_policy_t *p, can_policy_cause_t cause)
+{
+    if (p->mode != CAN_POLICY_SAFE) {
+        p->mode = CAN_POLICY_SAFE;
+        p->cause = cause;
+        p->st.safe_events++;
+    }
+    p->want_motor = false;
+    p->entered = false;
+}
+
+void can_policy_error_frame(can_policy_t *p, uint32_t can_id)
+{
+    p->st.err_frames++;
+    if (can_id & CAN_POLICY_ERR_BUSOFF) can_policy_go_safe(p, CAN_POLICY_CAUSE_BUS_OFF);
+}
+
+void can_policy_end_tick(can_policy_t *p, uint64_t now_us)
+{
+    bool all_fresh = true, degrade = false;
+    for (unsigned i = 0; i < CAN_POLICY_NDRIVES; i++) {
+        if (p->fresh[i]) {
+            p->miss_run[i] = 0;
+            if (p->last[i].fault != CAN_FAULT_NONE) can_policy_go_safe(p, CAN_POLICY_CAUSE_DRIVE_FAULT);
+        } else {
+            all_fresh = false;
+            p->miss_run[i]++;
+            p->st.missed[i]++;
+        }
+        if (p->miss_run[i] >= p->cfg.stale_degrade_ticks) degrade = true;
+        uint64_t since = p->have[i] ? p->last_rx_us[i] : p->start_us;
+        if (now_us > since && now_us - since > p->cfg.safe_after_us) can_policy_go_safe(p, CAN_POLICY_CAUSE_NO_REPLY);
+        p->fresh[i] = false;
+    }
+    if (!p->imu_fresh) p->st.imu_missed++;
+    p->imu_fresh = false;
+    if (p->mode == CAN_POLICY_SAFE) return;
+    if (degrade && p->mode == CAN_POLICY_OK) {
+        p->mode = CAN_POLICY_DEGRADED;
+        p->st.degrade_events++;
+    } else if (all_fresh && p->mode == CAN_POLICY_DEGRADED) {
+        p->mode = CAN_POLICY_OK;
+    }
+}
+
+bool can_policy_set_motor(can_policy_t *p, bool on, uint64_t now_us)
+{
+    if (!on) {
+        p->want_motor = false;
+        p->entered = false;
+        return true;
+    }
+    if (p->mode == CAN_POLICY_SAFE) return false;
+    if (!p->want_motor) {
+        p->want_motor = true;
+        p->entered = false;
+        p->start_us = now_us;
+    }
+    return true;
+}
+
+void can_policy_reenable(can_policy_t *p, uint64_t now_us)
+{
+    p->mode = CAN_POLICY_OK;
+    p->cause = CAN_POLICY_CAUSE_NONE;
+    p->start_us = now_us;
+    p->sent_zero = false;
+    for (unsigned i = 0; i < CAN_POLICY_NDRIVES; i++) {
+        p->miss_run[i] = 0;
+        if (p->have[i]) p->last_rx_us[i] = now_us; /* the 20 ms count restarts */
+    }
+}
+
+can_policy_tx_t can_policy_next_tx(can_policy_t *p)
+{
+    if (p->mode == CAN_POLICY_SAFE) {
+        p->sent_zero = false;
+        return CAN_POLICY_TX_EXIT;
+    }
+    if (!p->want_motor || !p->sent_zero) {
+        p->sent_zero = true; /* a zero command before enter (drives that remember) */
+        return CAN_POLICY_TX_ZERO;
+    }
+    if (!p->entered) {
+        p->entered = true;
+        return CAN_POLICY_TX_ENTER;
+    }
+    return p->mode == CAN_POLICY_DEGRADED ? CAN_POLICY_TX_ZERO : CAN_POLICY_TX_TORQUE;
+}
+
+const char *can_policy_mode_name(can_policy_mode_t m)
+{
+    switch (m) {
+    case CAN_POLICY_OK: return "ok";
+    case CAN_POLICY_DEGRADED: return "degraded";
+    case CAN_POLICY_SAFE: return "safe";
+    default: return "?";
+    }
+}
+
+const char *can_policy_cause_name(can_policy_cause_t c)
+{
+    switch (c) {
+    case CAN_POLICY_CAUSE_NONE: return "none";
+    case CAN_POLICY_CAUSE_NO_REPLY: return "no reply";
+    case CAN_POLICY_CAUSE_BUS_OFF: return "bus-off";
+    case CAN_POLICY_CAUSE_DRIVE_FAULT: return "drive fault";
+    case CAN_POLICY_CAUSE_IO: return "I/O error";
+    default: return "?";
+    }
+}

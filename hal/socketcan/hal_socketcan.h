@@ -1,0 +1,27 @@
+/* hal_socketcan.h - what the SocketCAN backend adds to hal.h: interface choice, lockstep, explicit re-enable, stats */
+/* SPDX-License-Identifier: MIT */
+#ifndef HAL_SOCKETCAN_H
+#define HAL_SOCKETCAN_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "can_policy.h"
+
+typedef struct {
+    const char *ifname;           /* e.g. "vcan0", "can0" */
+    bool lockstep;                /* time advances one period per tick; wait for the tick's frames */
+    uint32_t lockstep_timeout_ms; /* real time to wait for a tick's frames in lockstep (then: missed) */
+    bool verbose;                 /* log policy transitions to stderr */
+} hal_socketcan_config_t;
+
+/* Call before hal_init(). Defaults: "vcan0", wall clock, 200 ms, quiet. */
+void hal_socketcan_configure(const hal_socketcan_config_t *cfg);
+/* The explicit re-enable after a safe state (an operator action). */
+void hal_socketcan_reenable(void);
+/* The policy state and counters (read-only). */
+const can_policy_t *hal_socketcan_policy(void);
+/* Send exit motor mode to every drive and close the socket. */
+void hal_socketcan_shutdown(void);
+
+#endif /* HAL_SOCKETCAN_H */
