@@ -1,0 +1,361 @@
+/* hal_sim.c - lockstep simulator backend of hal.h: the plant advances only in hal_wait_next_tick */
+/* SPDX-License-Identifier: MIT */
+#include "hal_sim.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#define MAX_INJ 16
+#define PERIOD_MIN_US 100u
+#define PERIOD_MAX_US 100000u
+
+static const double PI = 3.14159265358979323846;
+
+typedef struct { hal_sim_channel_t ch; hal_sim_sensor_fault_t mode; uint64_t from; } inj_sensor_t;
+typedef struct { int leg; uint32_t code; uint64_t from; } inj_drive_t;
+typedef struct { uint64_t at; uint32_t k; } inj_deadline_t;
+
+static struct {
+    hal_sim_config_t cfg;
+    bool configured, initialised, enabled;
+    char err[160];
+    inj_sensor_t sens[MAX_INJ];
+    inj_drive_t drv[MAX_INJ];
+    inj_deadline_t dl[MAX_INJ];
+    unsigned n_sens, n_drv, n_dl;
+    plant_t plant;
+    uint32_t period_us;
+    uint64_t tick;
+    hal_sim_stop_t stop;
+    char stop_text[240];
+    double tau_cmd_nm[HAL_NLEGS], tau_applied_nm[HAL_NLEGS];
+    hal_sensors_t snap;
+    uint64_t rng;
+    struct timespec wall0;
+    hal_fault_t faults[HAL_SIM_FAULT_LOG];
+    uint32_t n_faults;
+} S;
+
+/* ---- configuration ------------------------------------------------------------------ */
+
+void hal_sim_config_default(hal_sim_config_t *c)
+{
+    memset(c, 0, sizeof *c);
+    plant_config_default(&c->plant);
+    const double qm[3] = HAL_SIM_BOOK_Q_MINUS, dqm[3] = HAL_SIM_BOOK_DQ_MINUS;
+    double imp[2];
+    if (model_impact(&c->plant.model, qm, dqm, c->init.q_rad, c->init.dq_rad_s, imp) != MODEL_OK) {
+        memcpy(c->init.q_rad, qm, sizeof qm); /* never for valid params; keep something finite */
+        memset(c->init.dq_rad_s, 0, sizeof c->init.dq_rad_s);
+    }
+    c->init.stance_leg = HAL_LEG_A;
+    c->contact_threshold_m = 1e-3;
+    c->seed = 1;
+}
+
+static const char *config_error(const hal_sim_config_t *c)
+{
+    if (!(c->max_duration_s >= 0.0 && c->max_duration_s <= 1e6)) return "max duration must be in [0, 1e6] s";
+    if (!(c->contact_threshold_m >= 0.0 && c->contact_threshold_m < 0.1)) return "contact threshold must be in [0, 0.1) m";
+    if (!(c->enc_noise_rad >= 0.0 && c->enc_noise_rad < 1.0) || !(c->imu_noise_rad >= 0.0 && c->imu_noise_rad < 1.0) ||
+        !(c->imu_rate_noise_rad_s >= 0.0 && c->imu_rate_noise_rad_s < 10.0))
+        return "sensor noise must be >= 0 (angles < 1 rad, rate < 10 rad/s)";
+    if (!(c->drive_limit_nm >= 0.0 && c->drive_limit_nm < 500.0)) return "drive limit must be in [0, 500) N m";
+    return NULL;
+}
+
+hal_err_t hal_sim_configure(const hal_sim_config_t *c)
+{
+    if (c == NULL) return HAL_ERR_ARG;
+    const char *e = config_error(c);
+    if (e != NULL) {
+        snprintf(S.err, sizeof S.err, "hal_sim: %s", e);
+        return HAL_ERR_ARG;
+    }
+    S.cfg = *c;
+    S.configured = true;
+    S.n_sens = S.n_drv = S.n_dl = 0;
+    S.err[0] = '\0';
+    return HAL_OK;
+}
+
+const char *hal_sim_error_text(void) { return S.err; }
+
+hal_err_t hal_sim_inject_sensor(hal_sim_channel_t ch, hal_sim_sensor_fault_t mode, uint64_t from_tick)
+{
+    if ((unsigned)ch >= HAL_SIM_NCH || (mode != HAL_SIM_SENSOR_STALE && mode != HAL_SIM_SENSOR_INVALID) ||
+        S.n_sens >= MAX_INJ)
+        return HAL_ERR_ARG;
+    S.sens[S.n_sens++] = (inj_sensor_t){ch, mode, from_tick};
+    return HAL_OK;
+}
+
+hal_err_t hal_sim_inject_drive_fault(int leg, uint32_t code, uint64_t from_tick)
+{
+    if ((leg != HAL_LEG_A && leg != HAL_LEG_B) || code == 0 || S.n_drv >= MAX_INJ) return HAL_ERR_ARG;
+    S.drv[S.n_drv++] = (inj_drive_t){leg, code, from_tick};
+    return HAL_OK;
+}
+
+hal_err_t hal_sim_inject_missed_deadline(uint64_t at_tick, uint32_t k_ticks)
+{
+    if (at_tick == 0 || k_ticks == 0 || k_ticks > 100000u || S.n_dl >= MAX_INJ) return HAL_ERR_ARG;
+    S.dl[S.n_dl++] = (inj_deadline_t){at_tick, k_ticks};
+    return HAL_OK;
+}
+
+/* ---- sensor model ------------------------------------------------------------------- */
+
+static double rng_uniform(void) /* splitmix64 -> (0, 1) */
+{
+    uint64_t z = (S.rng += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return ((double)(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
+
+static double gauss(double sigma) /* Box-Muller; draws nothing when sigma = 0 */
+{
+    if (sigma <= 0.0) return 0.0;
+    double u1 = rng_uniform(), u2 = rng_uniform();
+    return sigma * sqrt(-2.0 * log(u1)) * cos(2.0 * PI * u2);
+}
+
+static double wrap_pi(double a) { return a - 2.0 * PI * floor((a + PI) / (2.0 * PI)); }
+
+static int32_t to_fx(double x, int frac) /* round to nearest, saturate */
+{
+    double v = x * ldexp(1.0, frac);
+    if (!(v == v)) return 0;
+    if (v >= 2147483647.0) return INT32_MAX;
+    if (v <= -2147483648.0) return INT32_MIN;
+    return (int32_t)lround(v);
+}
+
+static hal_sim_sensor_fault_t sensor_mode(hal_sim_channel_t ch)
+{
+    hal_sim_sensor_fault_t m = HAL_SIM_SENSOR_OK;
+    for (unsigned i = 0; i < S.n_sens; i++)
+        if (S.sens[i].ch == ch && S.tick >= S.sens[i].from && S.sens[i].mode > m) m = S.sens[i].mode;
+    return m;
+}
+
+static void age_channel(hal_channel_t *c, hal_sim_sensor_fault_t mode, uint64_t dt_us)
+{
+    uint64_t a = (uint64_t)c->age_us + dt_us;
+    c->age_us = a > UINT32_MAX ? UINT32_MAX : (uint32_t)a;
+    if (mode == HAL_SIM_SENSOR_INVALID) c->valid = false;
+}
+
+static void set_channel(hal_channel_t *c, double angle_rad, double rate_rad_s)
+{
+    c->angle_rad = to_fx(wrap_pi(angle_rad), FX_F_Q2_29);
+    c->rate_rad_s = to_fx(rate_rad_s, FX_F_Q5_26);
+    c->age_us = 0;
+    c->valid = true;
+}
+
+/* Take the snapshot of tick S.tick; dt_us is the time since the previous one. */
+static void sample(uint64_t dt_us)
+{
+    const plant_state_t *s = &S.plant.s;
+    int st = s->stance_leg;
+    double leg_rad[2], leg_rate[2];
+    leg_rad[st] = s->q_rad[0], leg_rate[st] = s->dq_rad_s[0];
+    leg_rad[1 - st] = s->q_rad[1], leg_rate[1 - st] = s->dq_rad_s[1];
+    for (int i = 0; i < HAL_NLEGS; i++) {
+        hal_sim_sensor_fault_t m = sensor_mode((hal_sim_channel_t)i);
+        if (m != HAL_SIM_SENSOR_OK) {
+            age_channel(&S.snap.hip[i], m, dt_us);
+            continue;
+        }
+        double phi = s->q_rad[2] - leg_rad[i] + gauss(S.cfg.enc_noise_rad); /* phi_i = theta3 - theta_leg_i */
+        if (S.cfg.enc_counts_per_rev > 0) {
+            double lsb = 2.0 * PI / (double)S.cfg.enc_counts_per_rev;
+            phi = lsb * round(phi / lsb);
+        }
+        set_channel(&S.snap.hip[i], phi, s->dq_rad_s[2] - leg_rate[i]);
+    }
+    hal_sim_sensor_fault_t m = sensor_mode(HAL_SIM_CH_IMU);
+    if (m != HAL_SIM_SENSOR_OK)
+        age_channel(&S.snap.imu_pitch, m, dt_us);
+    else
+        set_channel(&S.snap.imu_pitch, s->q_rad[2] + gauss(S.cfg.imu_noise_rad),
+                    s->dq_rad_s[2] + gauss(S.cfg.imu_rate_noise_rad_s));
+    m = sensor_mode(HAL_SIM_CH_CONTACT);
+    if (m == HAL_SIM_SENSOR_OK) {
+        double xz[2];
+        plant_swing_foot(&S.plant, xz);
+        S.snap.foot_contact[st] = true;
+        S.snap.foot_contact[1 - st] = xz[1] <= S.cfg.contact_threshold_m;
+        S.snap.contact_valid = true;
+    } else if (m == HAL_SIM_SENSOR_INVALID) {
+        S.snap.contact_valid = false;
+    }
+    for (int i = 0; i < HAL_NLEGS; i++) {
+        S.snap.drive_fault[i] = 0;
+        for (unsigned k = 0; k < S.n_drv; k++)
+            if (S.drv[k].leg == i && S.tick >= S.drv[k].from) S.snap.drive_fault[i] = S.drv[k].code;
+    }
+}
+
+/* ---- hal.h ---------------------------------------------------------------------------- */
+
+hal_err_t hal_init(uint32_t tick_period_us)
+{
+    if (tick_period_us < PERIOD_MIN_US || tick_period_us > PERIOD_MAX_US) {
+        snprintf(S.err, sizeof S.err, "hal_sim: tick period %u us outside [%u, %u]", (unsigned)tick_period_us,
+                 PERIOD_MIN_US, PERIOD_MAX_US);
+        return HAL_ERR_ARG;
+    }
+    if (!S.configured) {
+        hal_sim_config_default(&S.cfg);
+        S.configured = true;
+    }
+    S.initialised = false;
+    plant_state_t s0 = S.cfg.init;
+    s0.t_s = 0.0;
+    if (plant_init(&S.plant, &S.cfg.plant, &s0) != PLANT_OK) {
+        snprintf(S.err, sizeof S.err, "hal_sim: %.140s", plant_fall_message(&S.plant));
+        return HAL_ERR_ARG;
+    }
+    S.period_us = tick_period_us;
+    S.tick = 0;
+    S.stop = HAL_SIM_RUNNING;
+    S.stop_text[0] = '\0';
+    S.enabled = false;
+    memset(S.tau_cmd_nm, 0, sizeof S.tau_cmd_nm);
+    memset(S.tau_applied_nm, 0, sizeof S.tau_applied_nm);
+    S.n_faults = 0;
+    S.rng = S.cfg.seed;
+    memset(&S.snap, 0, sizeof S.snap);
+    sample(0);
+    clock_gettime(CLOCK_MONOTONIC, &S.wall0);
+    S.initialised = true;
+    return HAL_OK;
+}
+
+uint64_t hal_time_now_us(void) { return S.initialised ? S.tick * S.period_us : 0; }
+
+/* The torque each drive produces over the tick starting at S.tick. */
+static void applied_torque(double tau[HAL_NLEGS])
+{
+    for (int i = 0; i < HAL_NLEGS; i++) {
+        double t = S.enabled ? S.tau_cmd_nm[i] : 0.0;
+        for (unsigned k = 0; k < S.n_drv; k++)
+            if (S.drv[k].leg == i && S.tick >= S.drv[k].from) t = 0.0; /* a faulted drive is limp */
+        double lim = S.cfg.drive_limit_nm;
+        if (lim > 0.0) t = fmax(-lim, fmin(lim, t));
+        tau[i] = t;
+    }
+}
+
+static void check_stop(void)
+{
+    const plant_t *p = &S.plant;
+    double t_s = (double)S.tick * (double)S.period_us * 1e-6;
+    uint32_t n = plant_impact_count(p);
+    if (plant_fall(p) != PLANT_FALL_NONE) {
+        S.stop = HAL_SIM_FELL;
+        snprintf(S.stop_text, sizeof S.stop_text, "fall: %.200s", plant_fall_message(p));
+    } else if (S.cfg.max_steps > 0 && n >= S.cfg.max_steps) {
+        S.stop = HAL_SIM_STEPS_DONE;
+        snprintf(S.stop_text, sizeof S.stop_text, "walked %u steps in %.3f s", (unsigned)n, t_s);
+    } else if (S.cfg.max_duration_s > 0.0 && t_s >= S.cfg.max_duration_s - 1e-9) {
+        S.stop = HAL_SIM_DURATION_DONE;
+        snprintf(S.stop_text, sizeof S.stop_text, "duration %.3f s reached after %u steps", t_s, (unsigned)n);
+    }
+}
+
+/* Sleep to the wall-clock deadline of tick S.tick; true when more than a period late. */
+static bool pace(void)
+{
+    uint64_t ns = (uint64_t)S.wall0.tv_nsec + S.tick * (uint64_t)S.period_us * 1000u;
+    struct timespec target = {S.wall0.tv_sec + (time_t)(ns / 1000000000u), (long)(ns % 1000000000u)}, now;
+    for (int i = 0; i < 100 && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &target, NULL) == EINTR; i++) {
+    }
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    double late_s = (double)(now.tv_sec - target.tv_sec) + 1e-9 * (double)(now.tv_nsec - target.tv_nsec);
+    return late_s > 1e-6 * (double)S.period_us;
+}
+
+hal_err_t hal_wait_next_tick(void)
+{
+    if (!S.initialised) return HAL_ERR_STATE;
+    if (S.stop != HAL_SIM_RUNNING) return HAL_ERR_STOP;
+    uint64_t n = 1;
+    bool late = false;
+    for (unsigned i = 0; i < S.n_dl; i++) {
+        if (S.dl[i].at == S.tick + 1) {
+            n += S.dl[i].k;
+            late = true;
+        }
+    }
+    double dt_s = (double)S.period_us * 1e-6;
+    uint64_t done = 0;
+    while (done < n && S.stop == HAL_SIM_RUNNING) {
+        applied_torque(S.tau_applied_nm);
+        (void)plant_step(&S.plant, dt_s, S.tau_applied_nm);
+        S.tick++;
+        done++;
+        check_stop();
+    }
+    sample(done * S.period_us);
+    if (S.cfg.realtime && pace()) late = true;
+    if (S.stop != HAL_SIM_RUNNING) return HAL_ERR_STOP;
+    return late ? HAL_ERR_TIMEOUT : HAL_OK;
+}
+
+hal_err_t hal_read_sensors(hal_sensors_t *out)
+{
+    if (out == NULL) return HAL_ERR_ARG;
+    if (!S.initialised) return HAL_ERR_STATE;
+    *out = S.snap;
+    return HAL_OK;
+}
+
+hal_err_t hal_write_torques(const q9_22_t torque_nm[HAL_NLEGS])
+{
+    if (torque_nm == NULL) return HAL_ERR_ARG;
+    if (!S.initialised || !S.enabled) return HAL_ERR_STATE;
+    for (int i = 0; i < HAL_NLEGS; i++) S.tau_cmd_nm[i] = ldexp((double)torque_nm[i], -FX_F_Q9_22);
+    return HAL_OK;
+}
+
+hal_err_t hal_drives_enable(bool enable)
+{
+    if (!S.initialised) return HAL_ERR_STATE;
+    S.enabled = enable;
+    memset(S.tau_cmd_nm, 0, sizeof S.tau_cmd_nm); /* both transitions start from 0 N m */
+    return HAL_OK;
+}
+
+void hal_report_fault(const hal_fault_t *fault)
+{
+    if (fault == NULL) return;
+    S.faults[S.n_faults % HAL_SIM_FAULT_LOG] = *fault;
+    if (S.n_faults < UINT32_MAX) S.n_faults++;
+}
+
+/* ---- state of the run -------------------------------------------------------------- */
+
+const plant_t *hal_sim_plant(void) { return &S.plant; }
+uint64_t hal_sim_tick(void) { return S.tick; }
+uint32_t hal_sim_tick_period_us(void) { return S.period_us; }
+hal_sim_stop_t hal_sim_stop_reason(void) { return S.stop; }
+const char *hal_sim_stop_text(void) { return S.stop_text; }
+bool hal_sim_drives_enabled(void) { return S.enabled; }
+uint32_t hal_sim_fault_count(void) { return S.n_faults; }
+
+void hal_sim_applied_torque(double tau_nm[HAL_NLEGS]) { memcpy(tau_nm, S.tau_applied_nm, sizeof S.tau_applied_nm); }
+void hal_sim_commanded_torque(double tau_nm[HAL_NLEGS]) { memcpy(tau_nm, S.tau_cmd_nm, sizeof S.tau_cmd_nm); }
+
+const hal_fault_t *hal_sim_fault_get(uint32_t k)
+{
+    if (k >= S.n_faults || S.n_faults - k > HAL_SIM_FAULT_LOG) return NULL;
+    return &S.faults[k % HAL_SIM_FAULT_LOG];
+}

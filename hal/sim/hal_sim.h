@@ -1,0 +1,101 @@
+/* hal_sim.h - the lockstep simulator backend's own API: configuration, fault injection, plant access */
+/* SPDX-License-Identifier: MIT */
+#ifndef HAL_SIM_H
+#define HAL_SIM_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "hal.h"
+#include "plant.h"
+
+/*
+ * Only host programs and tests use this header; firmware sees hal.h alone.
+ * Call order: hal_sim_config_default(&c), edit c, hal_sim_configure(&c), any
+ * hal_sim_inject_*(), then hal_init(period). hal_init without hal_sim_configure uses
+ * the defaults. hal_sim_configure clears the injected faults; hal_init clears the
+ * firmware fault log and restarts the plant from c.init at t = 0.
+ *
+ * Ticks: tick 0 is hal_init (t = 0); each hal_wait_next_tick() integrates the plant by
+ * one period with the torques in force and makes tick n+1 (t = (n+1) * period). The
+ * sensor snapshot returned by hal_read_sensors() is taken at each tick. Full rules in
+ * docs/simulator.md. Not thread-safe; one simulated robot per process.
+ */
+
+typedef enum {
+    HAL_SIM_CH_HIP_A = 0,  /* hip encoder of leg A */
+    HAL_SIM_CH_HIP_B = 1,  /* hip encoder of leg B */
+    HAL_SIM_CH_IMU = 2,    /* torso pitch and rate */
+    HAL_SIM_CH_CONTACT = 3 /* both foot contact switches */
+} hal_sim_channel_t;
+#define HAL_SIM_NCH 4
+
+typedef enum {
+    HAL_SIM_SENSOR_OK = 0,
+    HAL_SIM_SENSOR_STALE = 1,  /* value frozen, valid stays as it was, age grows */
+    HAL_SIM_SENSOR_INVALID = 2 /* valid = false (contact: contact_valid = false), age grows */
+} hal_sim_sensor_fault_t;
+
+typedef enum {
+    HAL_SIM_RUNNING = 0,
+    HAL_SIM_STEPS_DONE,    /* max_steps impacts happened */
+    HAL_SIM_DURATION_DONE, /* simulated time reached max_duration_s */
+    HAL_SIM_FELL           /* the plant reported a fall (plant_fall_message) */
+} hal_sim_stop_t;
+
+typedef struct {
+    plant_config_t plant;        /* model parameters, impact rule, integrator, fall limits */
+    plant_state_t init;          /* initial state (t_s is ignored: the run starts at 0) */
+    uint32_t max_steps;          /* stop after this many impacts (0 = no limit) */
+    double max_duration_s;       /* stop when simulated time reaches this (0 = no limit) */
+    double contact_threshold_m;  /* swing-foot switch closes at height <= this (1e-3 m) */
+    double enc_noise_rad;        /* Gaussian noise (std) on each hip angle (0) */
+    double imu_noise_rad;        /* Gaussian noise on the pitch angle (0) */
+    double imu_rate_noise_rad_s; /* Gaussian noise on the pitch rate (0) */
+    uint32_t enc_counts_per_rev; /* hip angle quantisation (0 = none) */
+    uint64_t seed;               /* noise generator seed (same seed = same run) */
+    double drive_limit_nm;       /* each drive clamps |tau| to this (0 = no clamp) */
+    bool realtime;               /* also pace ticks to the wall clock */
+} hal_sim_config_t;
+
+/* The "book" gait's fixed-point pre-impact state (model-notes.md, g0 = 9.8 figures). */
+#define HAL_SIM_BOOK_Q_MINUS {0.39269908169872414, -0.39269908169872414, 0.49647}
+#define HAL_SIM_BOOK_DQ_MINUS {1.5499, -2.03162, -0.43151}
+
+/* Defaults: plant_config_default, init = the impact map applied to the book gait's
+ * pre-impact state (so the run starts just after a landing), leg A in stance at x = 0,
+ * no step or time limit, 1 mm contact threshold, no noise, seed 1, no clamp. */
+void hal_sim_config_default(hal_sim_config_t *c);
+
+/* Check and store c; clears injected faults. HAL_ERR_ARG (text: hal_sim_error_text) on a
+ * bad field. */
+hal_err_t hal_sim_configure(const hal_sim_config_t *c);
+const char *hal_sim_error_text(void);
+
+/* Fault injection (up to 16 of each). from_tick: first tick at which it applies.
+ * Sensor: the channel's sample at ticks >= from_tick is stale or invalid (to the end).
+ * Drive: drive_fault[leg] = code and that drive is limp (0 torque) from from_tick.
+ * Missed deadline: the wait that would make tick at_tick makes tick at_tick + k_ticks
+ * instead (the plant integrates all of them, torques held) and returns HAL_ERR_TIMEOUT. */
+hal_err_t hal_sim_inject_sensor(hal_sim_channel_t ch, hal_sim_sensor_fault_t mode, uint64_t from_tick);
+hal_err_t hal_sim_inject_drive_fault(int leg, uint32_t code, uint64_t from_tick);
+hal_err_t hal_sim_inject_missed_deadline(uint64_t at_tick, uint32_t k_ticks);
+
+/* State of the run. */
+const plant_t *hal_sim_plant(void); /* the plant (read only) for logging */
+uint64_t hal_sim_tick(void);
+uint32_t hal_sim_tick_period_us(void);
+hal_sim_stop_t hal_sim_stop_reason(void);
+const char *hal_sim_stop_text(void); /* one line: why the run ended ("" while running) */
+/* Torque per physical leg the plant received over the last tick (after disable/fault/clamp). */
+void hal_sim_applied_torque(double tau_nm[HAL_NLEGS]);
+/* Torque per physical leg last commanded through hal_write_torques (N m). */
+void hal_sim_commanded_torque(double tau_nm[HAL_NLEGS]);
+bool hal_sim_drives_enabled(void);
+
+/* Faults the firmware reported via hal_report_fault (ring of 256, oldest overwritten). */
+#define HAL_SIM_FAULT_LOG 256
+uint32_t hal_sim_fault_count(void);
+const hal_fault_t *hal_sim_fault_get(uint32_t k); /* NULL if k >= count or overwritten */
+
+#endif /* HAL_SIM_H */

@@ -1,0 +1,163 @@
+/* sim_report.c - biped-sim's per-tick CSV log, per-step table and run summary */
+/* SPDX-License-Identifier: MIT */
+#include "sim_report.h"
+
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+
+void sim_ctl_cols_clear(sim_ctl_cols_t *c)
+{
+    c->s = (double)NAN;
+    c->y[0] = c->y[1] = c->dy[0] = c->dy[1] = (double)NAN;
+    c->mode = -1;
+    c->fault = -1;
+}
+
+int sim_report_open(sim_report_t *r, const char *csv_path, FILE *out, bool events, char *err, unsigned err_len)
+{
+    memset(r, 0, sizeof *r);
+    r->out = out;
+    r->events = events;
+    r->t_first_impact_s = (double)NAN;
+    if (csv_path == NULL) return 0;
+    r->csv = fopen(csv_path, "w");
+    if (r->csv == NULL) {
+        snprintf(err, err_len, "cannot open log '%s': %s", csv_path, strerror(errno));
+        return -1;
+    }
+    fputs("t_s,tick,stance_leg,step,th1_rad,th2_rad,th3_rad,dth1_rad_s,dth2_rad_s,dth3_rad_s,"
+          "u1_nm,u2_nm,tau_a_nm,tau_b_nm,stance_x_m,foot_x_m,foot_z_m,hip_z_m,energy_j,"
+          "ctl_s,ctl_y1,ctl_y2,ctl_dy1,ctl_dy2,ctl_mode,ctl_fault\n",
+          r->csv);
+    return 0;
+}
+
+void sim_report_table_header(sim_report_t *r)
+{
+    if (r->out == NULL) return;
+    fprintf(r->out, "%4s %9s %7s %7s %7s %7s %7s %8s %9s %6s %6s %s\n", "step", "t_imp_s", "len_m", "T_s", "v_m_s",
+            "|u1|pk", "|u2|pk", "dKE_J", "clear_mm", "graze", "faults", "impact");
+}
+
+static void csv_num(FILE *f, double v)
+{
+    if (isnan(v))
+        fputc(',', f);
+    else
+        fprintf(f, ",%.9g", v);
+}
+
+static void csv_row(sim_report_t *r, const plant_t *p, const sim_tick_info_t *ti, const sim_ctl_cols_t *ctl)
+{
+    const plant_state_t *s = &p->s;
+    double u[2], xz[2];
+    plant_model_u(p, ti->tau_nm, u);
+    plant_swing_foot(p, xz);
+    FILE *f = r->csv;
+    fprintf(f, "%.6f,%llu,%c,%u", ti->t_s, (unsigned long long)ti->tick, s->stance_leg == PLANT_LEG_A ? 'A' : 'B',
+            (unsigned)plant_impact_count(p));
+    for (int i = 0; i < 3; i++) csv_num(f, s->q_rad[i]);
+    for (int i = 0; i < 3; i++) csv_num(f, s->dq_rad_s[i]);
+    csv_num(f, u[0]);
+    csv_num(f, u[1]);
+    csv_num(f, ti->tau_nm[0]);
+    csv_num(f, ti->tau_nm[1]);
+    csv_num(f, s->stance_x_m);
+    csv_num(f, xz[0]);
+    csv_num(f, xz[1]);
+    csv_num(f, plant_hip_height_m(p));
+    csv_num(f, model_energy_j(&p->cfg.model, s->q_rad, s->dq_rad_s));
+    sim_ctl_cols_t none;
+    sim_ctl_cols_clear(&none);
+    if (ctl == NULL) ctl = &none;
+    csv_num(f, ctl->s);
+    csv_num(f, ctl->y[0]);
+    csv_num(f, ctl->y[1]);
+    csv_num(f, ctl->dy[0]);
+    csv_num(f, ctl->dy[1]);
+    if (ctl->mode >= 0) fprintf(f, ",%d", ctl->mode); else fputc(',', f);
+    if (ctl->fault >= 0) fprintf(f, ",%lld\n", (long long)ctl->fault); else fputs(",\n", f);
+    r->rows++;
+}
+
+static void table_row(sim_report_t *r, const plant_t *p, const plant_impact_t *im, const sim_tick_info_t *ti)
+{
+    if (im->step == 1) {
+        r->t_first_impact_s = im->t_s;
+        r->x_first_impact_m = im->stance_x_after_m;
+    }
+    uint32_t faults = ti->faults_total - r->faults_at_step_start;
+    r->faults_at_step_start = ti->faults_total;
+    if (r->out == NULL) return;
+    double clear_mm = isfinite(im->min_clearance_m) ? 1e3 * im->min_clearance_m : (double)NAN;
+    fprintf(r->out, "%4u %9.4f %7.4f %7.4f %7.4f %7.2f %7.2f %8.3f %9.2f %6u %6u %s", (unsigned)im->step, im->t_s,
+            im->step_length_m, im->period_s, im->period_s > 0.0 ? im->step_length_m / im->period_s : 0.0,
+            im->peak_u_nm[0], im->peak_u_nm[1], im->ke_minus_j - im->ke_plus_j, clear_mm, (unsigned)im->grazes,
+            (unsigned)faults, im->invalid == 0 ? "ok" : "INVALID");
+    if (faults > 0) fprintf(r->out, " (last fault code %u)", (unsigned)ti->last_fault_code);
+    fputc('\n', r->out);
+    if (im->invalid != 0) {
+        char txt[200];
+        plant_impact_violation_text(p, im, txt, sizeof txt);
+        fprintf(r->out, "     invalid impact: %s\n", txt);
+    }
+}
+
+static void print_events(sim_report_t *r, const plant_t *p)
+{
+    for (; r->events_seen < plant_event_count(p); r->events_seen++) {
+        const plant_event_t *e = plant_event_get(p, r->events_seen);
+        if (e == NULL || r->out == NULL || !r->events) continue;
+        fprintf(r->out, "     %s at t = %.6f s, x = %+.4f m", plant_event_name(e->kind), e->t_s, e->x_m);
+        if (e->kind == PLANT_EV_PENETRATION) fprintf(r->out, ", depth %.3f mm", 1e3 * e->depth_m);
+        fputc('\n', r->out);
+    }
+}
+
+void sim_report_tick(sim_report_t *r, const plant_t *p, const sim_tick_info_t *ti, const sim_ctl_cols_t *ctl)
+{
+    if (r->csv != NULL) csv_row(r, p, ti, ctl);
+    print_events(r, p);
+    for (; r->impacts_seen < plant_impact_count(p); r->impacts_seen++) {
+        const plant_impact_t *im = plant_impact_get(p, r->impacts_seen);
+        if (im != NULL) table_row(r, p, im, ti);
+    }
+    r->t_last_s = ti->t_s;
+}
+
+void sim_report_summary(const sim_report_t *r, const plant_t *p, const char *stop_text)
+{
+    if (r->out == NULL) return;
+    uint32_t n = plant_impact_count(p);
+    fprintf(r->out, "summary: %u steps in %.3f s, stance foot at x = %.4f m", (unsigned)n, r->t_last_s,
+            p->s.stance_x_m);
+    const plant_impact_t *last = n > 0 ? plant_impact_get(p, n - 1) : NULL;
+    if (n >= 2 && last != NULL && last->t_s > r->t_first_impact_s)
+        fprintf(r->out, ", average speed %.4f m/s over steps 2..%u",
+                (last->stance_x_after_m - r->x_first_impact_m) / (last->t_s - r->t_first_impact_s), (unsigned)n);
+    fputc('\n', r->out);
+    uint32_t grazes = 0, scuffs = 0;
+    for (uint32_t k = 0; k < plant_event_count(p); k++) {
+        const plant_event_t *e = plant_event_get(p, k);
+        if (e != NULL && e->kind == PLANT_EV_GRAZE) grazes++;
+        if (e != NULL && e->kind == PLANT_EV_SCUFF) scuffs++;
+    }
+    fprintf(r->out, "summary: max foot penetration %.3f mm (t = %.4f s), %u grazes, %u scuffs, %llu dynamics evaluations\n",
+            1e3 * p->max_penetration_m, p->max_penetration_t_s, (unsigned)grazes, (unsigned)scuffs,
+            (unsigned long long)p->n_rhs);
+    fprintf(r->out, "end: %s\n", stop_text[0] != '\0' ? stop_text : "stopped");
+}
+
+int sim_report_close(sim_report_t *r, char *err, unsigned err_len)
+{
+    if (r->csv == NULL) return 0;
+    int bad = ferror(r->csv);
+    if (fclose(r->csv) != 0) bad = 1;
+    r->csv = NULL;
+    if (bad) {
+        snprintf(err, err_len, "error writing the log: %s", strerror(errno));
+        return -1;
+    }
+    return 0;
+}

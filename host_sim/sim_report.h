@@ -1,0 +1,69 @@
+/* sim_report.h - biped-sim's per-tick CSV log, per-step table and run summary */
+/* SPDX-License-Identifier: MIT */
+#ifndef SIM_REPORT_H
+#define SIM_REPORT_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "plant.h"
+
+/*
+ * CSV (one row per control tick, after the tick's integration; docs/simulator.md):
+ *   t_s, tick, stance_leg (A|B), step (impacts so far), th1_rad, th2_rad, th3_rad,
+ *   dth1_rad_s, dth2_rad_s, dth3_rad_s (model labels: 1 = stance, 2 = swing, 3 = torso),
+ *   u1_nm, u2_nm (torque held over the tick, model labels for the stance leg at the END
+ *   of the tick), tau_a_nm, tau_b_nm (per physical leg), stance_x_m (world), foot_x_m,
+ *   foot_z_m (swing foot relative to the stance foot), hip_z_m, energy_j,
+ *   then the controller's columns ctl_s, ctl_y1, ctl_y2, ctl_dy1, ctl_dy2, ctl_mode,
+ *   ctl_fault (empty when the controller leaves them NaN / -1).
+ * Table (stdout unless quiet): one row per impact, printed when it is seen.
+ */
+
+/* Columns the controller fills (sim_ctl_cols_clear: all empty). */
+typedef struct {
+    double s;          /* phase */
+    double y[2], dy[2]; /* outputs and rates */
+    int mode;          /* controller mode/state, -1 = empty */
+    int64_t fault;     /* latest fault code, -1 = empty */
+} sim_ctl_cols_t;
+
+/* What the caller knows about one tick that the plant does not. */
+typedef struct {
+    uint64_t tick;
+    double t_s;
+    double tau_nm[2];       /* applied per physical leg over the tick */
+    uint32_t faults_total;  /* faults the firmware reported so far */
+    uint32_t last_fault_code;
+} sim_tick_info_t;
+
+typedef struct {
+    FILE *csv;
+    FILE *out;              /* table and summary; NULL when quiet */
+    bool events;            /* print every graze/scuff/penetration event */
+    uint32_t impacts_seen, events_seen, faults_at_step_start;
+    uint64_t rows;
+    double t_first_impact_s, x_first_impact_m;
+    double t_last_s;
+} sim_report_t;
+
+void sim_ctl_cols_clear(sim_ctl_cols_t *c);
+
+/* Open the CSV (path may be NULL: no log) and write its header. out = NULL: quiet.
+ * Returns 0, or -1 with a message (naming the path and the system error) in err. */
+int sim_report_open(sim_report_t *r, const char *csv_path, FILE *out, bool events, char *err, unsigned err_len);
+
+/* Print the table header (nothing when quiet). */
+void sim_report_table_header(sim_report_t *r);
+
+/* Log one tick: the CSV row, then a table row for each impact not yet printed. */
+void sim_report_tick(sim_report_t *r, const plant_t *p, const sim_tick_info_t *ti, const sim_ctl_cols_t *ctl);
+
+/* The run summary (steps, distance, speed, penetration, grazes, cost, why it ended). */
+void sim_report_summary(const sim_report_t *r, const plant_t *p, const char *stop_text);
+
+/* Close the CSV; returns 0 or -1 (write error, message in err). */
+int sim_report_close(sim_report_t *r, char *err, unsigned err_len);
+
+#endif /* SIM_REPORT_H */
