@@ -325,7 +325,8 @@ static bool events(plant_t *p, const double u[2], const double y0[NY], double h,
                 return true;
             }
             plant_event_kind_t k = x < -gx ? PLANT_EV_SCUFF : (x <= gx ? PLANT_EV_GRAZE : PLANT_EV_FRONT_NOIMPACT);
-            if (k == PLANT_EV_GRAZE) p->step_grazes++;
+            if (k == PLANT_EV_GRAZE) p->step_grazes++, p->n_grazes++;
+            if (k == PLANT_EV_SCUFF) p->n_scuffs++;
             log_event(p, k, t0 + tau_g, x, 0.0);
         }
     }

@@ -132,6 +132,7 @@ typedef struct {
     double max_penetration_m, max_penetration_t_s; /* over the whole run */
     double h_adapt_s;        /* adaptive: next trial step */
     uint64_t n_rhs;          /* model_qddot evaluations (cost figure) */
+    uint32_t n_grazes, n_scuffs; /* over the whole run */
     uint32_t n_impacts;      /* total; the ring holds the last PLANT_IMPACT_LOG */
     plant_impact_t impacts[PLANT_IMPACT_LOG];
     uint32_t n_events;

@@ -137,14 +137,8 @@ void sim_report_summary(const sim_report_t *r, const plant_t *p, const char *sto
         fprintf(r->out, ", average speed %.4f m/s over steps 2..%u",
                 (last->stance_x_after_m - r->x_first_impact_m) / (last->t_s - r->t_first_impact_s), (unsigned)n);
     fputc('\n', r->out);
-    uint32_t grazes = 0, scuffs = 0;
-    for (uint32_t k = 0; k < plant_event_count(p); k++) {
-        const plant_event_t *e = plant_event_get(p, k);
-        if (e != NULL && e->kind == PLANT_EV_GRAZE) grazes++;
-        if (e != NULL && e->kind == PLANT_EV_SCUFF) scuffs++;
-    }
     fprintf(r->out, "summary: max foot penetration %.3f mm (t = %.4f s), %u grazes, %u scuffs, %llu dynamics evaluations\n",
-            1e3 * p->max_penetration_m, p->max_penetration_t_s, (unsigned)grazes, (unsigned)scuffs,
+            1e3 * p->max_penetration_m, p->max_penetration_t_s, (unsigned)p->n_grazes, (unsigned)p->n_scuffs,
             (unsigned long long)p->n_rhs);
     fprintf(r->out, "end: %s\n", stop_text[0] != '\0' ? stop_text : "stopped");
 }
