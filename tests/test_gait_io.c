@@ -1,0 +1,147 @@
+/* test_gait_io.c - gait files: exact round trip, malformed input gives file:line errors and loads nothing, fixed-point conversion */
+/* SPDX-License-Identifier: MIT */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "gait_book.h"
+#include "gait_io.h"
+
+static void test_round_trip_is_exact(void **state)
+{
+    (void)state;
+    gait_t g, back;
+    char err[256], path[] = "/tmp/test_gait_io_XXXXXX";
+    gait_book(&g);
+    g.dtheta1_minus_rad_s = 1.5499;
+    g.period_s = 1.0 / 3.0;
+    g.facts.delta2 = 0.577;
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    assert_int_equal(gait_write(path, &g, "round trip\nsecond comment line", err, sizeof err), 0);
+    memset(&back, 0x55, sizeof back);
+    assert_int_equal(gait_read(path, &back, err, sizeof err), 0);
+    remove(path);
+    /* %.17g prints every double so that strtod gives back the same bits */
+    assert_int_equal(back.degree, 5);
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i <= 5; i++) assert_true(back.alpha_rad[k][i] == g.alpha_rad[k][i]);
+    assert_true(back.theta1_plus_rad == g.theta1_plus_rad && back.theta1_minus_rad == g.theta1_minus_rad);
+    assert_true(back.period_s == g.period_s && back.dtheta1_minus_rad_s == 1.5499 && back.facts.delta2 == 0.577);
+    assert_string_equal(back.name, "book");
+    assert_int_equal(gait_read("/nonexistent/x.gait", &back, err, sizeof err), -1);
+    assert_non_null(strstr(err, "/nonexistent/x.gait: cannot open"));
+}
+
+#define GOOD_HEAD "degree 3\ntheta1_plus -0.3\ntheta1_minus 0.3\n"
+#define GOOD_ALPHA "alpha_torso 0.1 0.2 0.3 0.4\nalpha_swing 0.3 0.1 -0.1 -0.3\n"
+
+static void test_malformed_files_name_the_line(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *text;
+        const char *expect; /* substring of the message */
+    } cases[] = {
+        {"# only a comment\n\nfoo 1\n", "t.gait:3: unknown key 'foo'"},
+        {"degree 7\n", "t.gait:1: degree must be an integer in 3..6"},
+        {"degree 4.5\n", "t.gait:1: degree must be an integer"},
+        {"alpha_torso 1 2 3 4\n", "t.gait:1: alpha_torso before 'degree'"},
+        {GOOD_HEAD "alpha_torso 0.1 0.2 0.3\n", "t.gait:4: alpha_torso needs 4 numbers (degree 3), got 3"},
+        {GOOD_HEAD "alpha_swing 0.1 0.2 zz 0.4\n", "t.gait:4: alpha_swing: 'zz' is not a finite number"},
+        {GOOD_HEAD "theta1_plus 0.1\n", "t.gait:4: key 'theta1_plus' given twice"},
+        {"degree 3\ntheta1_plus nan\n", "t.gait:2: theta1_plus: 'nan' is not a finite number"},
+        {"degree 3\ntheta1_plus 1e999\n", "t.gait:2: theta1_plus: '1e999' is not a finite number"},
+        {"degree 3\ntheta1_plus 1 2\n", "t.gait:2: theta1_plus takes exactly one number, got 2"},
+        {GOOD_HEAD "alpha_torso 0.1 0.2 0.3 0.4\n", "t.gait: missing required key 'alpha_swing'"},
+        {"degree 3\ntheta1_plus 0.3\ntheta1_minus 0.3\n" GOOD_ALPHA, "t.gait:3: theta1_minus - theta1_plus = 0"},
+        {GOOD_ALPHA, "t.gait:1: alpha_torso before 'degree'"},
+        {GOOD_HEAD GOOD_ALPHA "name has two\n", "t.gait:6: name: one word"},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        gait_t g, before;
+        char err[256] = "";
+        memset(&g, 0x5a, sizeof g);
+        before = g;
+        int rc = gait_parse(cases[c].text, "t.gait", &g, err, sizeof err);
+        if (rc != -1 || strstr(err, cases[c].expect) == NULL)
+            fail_msg("case %zu: rc %d, message '%s', expected '%s'", c, rc, err, cases[c].expect);
+        assert_memory_equal(&g, &before, sizeof g); /* loads nothing */
+    }
+    /* a line longer than the limit, and the good file itself */
+    char *big = malloc(3000);
+    assert_non_null(big);
+    memset(big, ' ', 2999);
+    big[2999] = '\0';
+    memcpy(big, "degree", 6);
+    gait_t g;
+    char err[256];
+    assert_int_equal(gait_parse(big, "t.gait", &g, err, sizeof err), -1);
+    assert_non_null(strstr(err, "t.gait:1: line longer than"));
+    free(big);
+    assert_int_equal(gait_parse(GOOD_HEAD GOOD_ALPHA "# trailing\n", "t.gait", &g, err, sizeof err), 0);
+    assert_true(g.alpha_rad[1][3] == -0.3 && g.degree == 3);
+}
+
+static void test_fixed_point_conversion(void **state)
+{
+    (void)state;
+    gait_t g;
+    gait_fx_t fx;
+    char err[256];
+    assert_int_equal(gait_parse(GOOD_HEAD GOOD_ALPHA, "t.gait", &g, err, sizeof err), 0);
+    g.alpha_rad[0][0] = 0.5;  /* exactly 2^28 in Q2.29 */
+    g.alpha_rad[0][1] = -1.0; /* exactly -2^29 */
+    assert_int_equal(gait_to_fx(&g, &fx, err, sizeof err), 0);
+    assert_int_equal(fx.alpha_rad[0][0], 1 << 28);
+    assert_int_equal(fx.alpha_rad[0][1], -(1 << 29));
+    assert_int_equal(fx.alpha_rad[0][4], 0); /* unused entries */
+    /* ds/dtheta1 = 1/0.6; Q5.26 within half an LSB of the true value */
+    assert_true(fabs(fx.ds_dtheta1_per_rad / 67108864.0 - 1.0 / 0.6) <= 0.5 / 67108864.0);
+    assert_int_equal(fx.degree, 3);
+    /* the macro the generated headers use agrees with the runtime conversion */
+    assert_int_equal(FX_Q2_29(-0.3), fx.theta1_plus_rad);
+    g.alpha_rad[1][2] = 3.5; /* beyond +-pi */
+    assert_int_equal(gait_to_fx(&g, &fx, err, sizeof err), -1);
+    assert_non_null(strstr(err, "outside +-pi"));
+}
+
+static void test_header_writer(void **state)
+{
+    (void)state;
+    gait_t g;
+    char err[256], path[] = "/tmp/test_gait_hdr_XXXXXX";
+    gait_book(&g);
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    assert_int_equal(gait_write_header(path, &g, "book", "book.gait", "biped-gait --header", err, sizeof err), 0);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    static char text[8192];
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    text[n] = '\0';
+    fclose(f);
+    remove(path);
+    assert_non_null(strstr(text, "#define GAIT_BOOK_INIT {"));
+    assert_non_null(strstr(text, "GENERATED"));
+    assert_non_null(strstr(text, "biped-gait --header"));
+    assert_int_equal(gait_write_header(path, &g, "bad name", "x", "y", err, sizeof err), -1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_round_trip_is_exact),
+        cmocka_unit_test(test_malformed_files_name_the_line),
+        cmocka_unit_test(test_fixed_point_conversion),
+        cmocka_unit_test(test_header_writer),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
