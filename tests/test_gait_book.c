@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "gait_book.h"
+#include "../host_sim/gait_book.h" /* not firmware/gait_book.h (generated, same name) */
 #include "ref_ctl.h"
 
 /* The published outputs, evaluated directly from model-notes.md (independent of the

@@ -11,7 +11,7 @@
 
 #include <cmocka.h>
 
-#include "gait_book.h"
+#include "../host_sim/gait_book.h" /* not firmware/gait_book.h (generated, same name) */
 #include "gait_io.h"
 
 static void test_round_trip_is_exact(void **state)
