@@ -25,6 +25,7 @@
  * | q1_30_t  | [-2, 2)        | 9.31e-10   | sin, cos, phase s, entries of D^-1    |
  * | q2_29_t  | [-4, 4)        | 1.86e-9    | angles (rad, wrapped to +-pi), y      |
  * | q3_28_t  | [-8, 8)        | 3.73e-9    | angle differences, Lg Lf h            |
+ * | q4_27_t  | [-16, 16)      | 7.45e-9    | model_fx's solve coefficients, 1/D22  |
  * | q5_26_t  | [-32, 32)      | 1.49e-8    | angular rates (rad/s), (LgLfh)^-1     |
  * | q6_25_t  | [-64, 64)      | 2.98e-8    | entries of D (kg m^2)                 |
  * | q7_24_t  | [-128, 128)    | 5.96e-8    | det D                                 |
@@ -36,6 +37,7 @@
 typedef int32_t q1_30_t;
 typedef int32_t q2_29_t;
 typedef int32_t q3_28_t;
+typedef int32_t q4_27_t;
 typedef int32_t q5_26_t;
 typedef int32_t q6_25_t;
 typedef int32_t q7_24_t;
@@ -48,6 +50,7 @@ typedef int32_t q16_15_t;
 #define FX_F_Q1_30 30
 #define FX_F_Q2_29 29
 #define FX_F_Q3_28 28
+#define FX_F_Q4_27 27
 #define FX_F_Q5_26 26
 #define FX_F_Q6_25 25
 #define FX_F_Q7_24 24
@@ -68,6 +71,7 @@ typedef int32_t q16_15_t;
 #define FX_Q1_30(x) FX_CONST(x, FX_F_Q1_30)
 #define FX_Q2_29(x) FX_CONST(x, FX_F_Q2_29)
 #define FX_Q3_28(x) FX_CONST(x, FX_F_Q3_28)
+#define FX_Q4_27(x) FX_CONST(x, FX_F_Q4_27)
 #define FX_Q5_26(x) FX_CONST(x, FX_F_Q5_26)
 #define FX_Q6_25(x) FX_CONST(x, FX_F_Q6_25)
 #define FX_Q7_24(x) FX_CONST(x, FX_F_Q7_24)

@@ -68,5 +68,9 @@ int32_t fx_wrap_pi_q3_28(int32_t angle_q3_28);
 int32_t fx_sin(int32_t angle_q3_28);
 int32_t fx_cos(int32_t angle_q3_28);
 void fx_sincos(int32_t angle_q3_28, int32_t *sin_q1_30, int32_t *cos_q1_30);
+/* The same for an angle in Q2.29, and for the difference a - b of two Q2.29 angles
+ * (formed exactly in 64 bits, up to 8 rad): same error bound. */
+void fx_sincos_q2_29(int32_t angle_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30);
+void fx_sincos_diff_q2_29(int32_t a_q2_29, int32_t b_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30);
 
 #endif /* FX_OPS_H */

@@ -6,10 +6,11 @@
 
 /*
  * Method (no floating point, no division, 32x32->64 multiplies only):
- *  1. k = round(x * 2/pi) with x in Q3.28; k is in [-5, 5].
- *  2. r = x - k pi/2 in 64 bits with 60 fraction bits (pi/2 rounded to 2^-61): exact
- *     apart from that rounding (<= 5 * 2^-61 rad). |r| <= pi/4 (+ 2^-28 when k is
- *     off by one right at a boundary, which the polynomials tolerate).
+ *  1. k = round(x * 2/pi) from a Q3.28 copy of x; k is in [-5, 5].
+ *  2. r = x - k pi/2 in 64 bits with 59 fraction bits (pi/2 rounded to 2^-60): exact
+ *     apart from that rounding (<= 5 * 2^-60 rad). |r| <= pi/4 (+ 2^-26 when k is
+ *     off by one right at a boundary, which the polynomials tolerate). Angles in
+ *     Q3.28, Q2.29 and differences of two Q2.29 angles all enter this core exactly.
  *  3. r rounded to Q0.31 (error <= 2^-32 rad), z = r^2 in Q0.31.
  *  4. sin r = r - r z P(z), P = 1/6 - z/120 + z^2/5040 - z^3/362880 + z^4/39916800;
  *     1 - cos r = z Q(z), Q = 1/2 - z/24 + z^2/720 - z^3/40320 + z^4/3628800 - z^5/479001600.
@@ -25,7 +26,7 @@
  * Outputs lie in [-2^30, 2^30] (+-1.0 is exact); nothing saturates.
  */
 
-#define HALF_PI_Q60 INT64_C(1811004864519280711) /* pi/2 * 2^60 */
+#define HALF_PI_Q59 INT64_C(905502432259640355) /* pi/2 * 2^59 */
 #define TWO_OVER_PI_Q31 INT64_C(1367130551)      /* 2/pi * 2^31 */
 #define TWO_PI_Q29 INT64_C(3373259426)           /* 2 pi * 2^29 = 3373259426.13 */
 
@@ -76,15 +77,17 @@ static void sincos_octant(int32_t r_q31, int64_t *s_q62, int64_t *c_q62)
 }
 
 /*
- * Scaling and overflow: Q3.28 rad in (any value), Q1.30 out, |error| <= 2 LSB (see
- * top of file). Intermediates 64-bit; outputs within [-1, 1], never saturate.
+ * The shared core: x in 59 fraction bits, |x| < 8 rad (so |x| < 2^62).
+ * k from a Q3.28 copy of x (floor, error < 2^-28; k may then be off by one only
+ * within 2^-27 of a quadrant boundary, where |r| is still < pi/4 + 2^-26).
  */
-void fx_sincos(int32_t angle_q3_28, int32_t *sin_q1_30, int32_t *cos_q1_30)
+static void sincos_q59(int64_t x_q59, int32_t *sin_q1_30, int32_t *cos_q1_30)
 {
-    const int64_t kx = (int64_t)angle_q3_28 * TWO_OVER_PI_Q31; /* Q.59 */
-    const int32_t k = (int32_t)rsh(kx, 59u);                  /* in [-5, 5] */
-    const int64_t r_q60 = (int64_t)angle_q3_28 * INT64_C(4294967296) - (int64_t)k * HALF_PI_Q60;
-    const int32_t r_q31 = (int32_t)rsh(r_q60, 29u);
+    const int32_t x_q28 = (int32_t)(x_q59 >> 31);
+    const int64_t kx = (int64_t)x_q28 * TWO_OVER_PI_Q31; /* Q.59 */
+    const int32_t k = (int32_t)rsh(kx, 59u);            /* in [-5, 5] */
+    const int64_t r_q59 = x_q59 - (int64_t)k * HALF_PI_Q59;
+    const int32_t r_q31 = (int32_t)rsh(r_q59, 28u);
     int64_t s = 0;
     int64_t c = 0;
     sincos_octant(r_q31, &s, &c);
@@ -100,6 +103,29 @@ void fx_sincos(int32_t angle_q3_28, int32_t *sin_q1_30, int32_t *cos_q1_30)
     }
     if (sin_q1_30 != 0) *sin_q1_30 = so;
     if (cos_q1_30 != 0) *cos_q1_30 = co;
+}
+
+/*
+ * Scaling and overflow: Q3.28 rad in (any value), Q1.30 out, |error| <= 2 LSB (see
+ * top of file). Intermediates 64-bit; outputs within [-1, 1], never saturate.
+ */
+void fx_sincos(int32_t angle_q3_28, int32_t *sin_q1_30, int32_t *cos_q1_30)
+{
+    sincos_q59((int64_t)angle_q3_28 * INT64_C(2147483648), sin_q1_30, cos_q1_30);
+}
+
+/* Scaling and overflow: as fx_sincos, for a Q2.29 angle (exact, no rounding to Q3.28). */
+void fx_sincos_q2_29(int32_t angle_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30)
+{
+    sincos_q59((int64_t)angle_q2_29 * INT64_C(1073741824), sin_q1_30, cos_q1_30);
+}
+
+/* Scaling and overflow: sin and cos of a - b, both Q2.29; the difference (up to 8 rad,
+ * 33 bits) is formed exactly in 64 bits; same error bound, never saturates. */
+void fx_sincos_diff_q2_29(int32_t a_q2_29, int32_t b_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30)
+{
+    const int64_t d = (int64_t)a_q2_29 - (int64_t)b_q2_29;
+    sincos_q59(d * INT64_C(1073741824), sin_q1_30, cos_q1_30);
 }
 
 int32_t fx_sin(int32_t angle_q3_28)

@@ -301,6 +301,30 @@ static void test_sincos_error_within_stated_bound(void **state)
     assert_true(wc <= (long double)FX_TRIG_MAX_ERR_LSB);
 }
 
+/* Q2.29 entry points: same bound; the difference a - b must be formed exactly even
+ * when it exceeds the Q2.29 range (|a - b| up to 8 rad). */
+static void test_sincos_q2_29_and_difference_within_bound(void **state)
+{
+    (void)state;
+    long double worst = 0.0L;
+    for (int i = 0; i < 200000; i++) {
+        const int32_t a = (int32_t)(uint32_t)rng_next();
+        const int32_t b = (i & 1) ? (int32_t)(uint32_t)rng_next() : a - (int32_t)(rng_next() % 20001u) + 10000;
+        int32_t s = 0, c = 0, sd = 0, cd = 0;
+        fx_sincos_q2_29(a, &s, &c);
+        fx_sincos_diff_q2_29(a, b, &sd, &cd);
+        const long double al = (long double)a / 536870912.0L, dl = ((long double)a - (long double)b) / 536870912.0L;
+        const long double e[4] = {fabsl((long double)s - sinl(al) * 1073741824.0L),
+                                  fabsl((long double)c - cosl(al) * 1073741824.0L),
+                                  fabsl((long double)sd - sinl(dl) * 1073741824.0L),
+                                  fabsl((long double)cd - cosl(dl) * 1073741824.0L)};
+        for (int j = 0; j < 4; j++)
+            if (e[j] > worst) worst = e[j];
+    }
+    printf("fx_sincos_q2_29 / _diff over 200000 angles: max |err| %.3Lf LSB of Q1.30\n", worst);
+    assert_true(worst <= (long double)FX_TRIG_MAX_ERR_LSB);
+}
+
 static void test_sincos_exact_points_and_null_outputs(void **state)
 {
     (void)state;
@@ -323,6 +347,7 @@ int main(void)
         cmocka_unit_test(test_recip_matches_exact_and_reports_errors),
         cmocka_unit_test(test_wrap_pi_lands_in_range_and_preserves_angle),
         cmocka_unit_test(test_sincos_error_within_stated_bound),
+        cmocka_unit_test(test_sincos_q2_29_and_difference_within_bound),
         cmocka_unit_test(test_sincos_exact_points_and_null_outputs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
