@@ -27,7 +27,7 @@
  */
 
 #define HALF_PI_Q59 INT64_C(905502432259640355) /* pi/2 * 2^59 */
-#define TWO_OVER_PI_Q31 INT64_C(1367130551)      /* 2/pi * 2^31 */
+#define TWO_OVER_PI_Q31 ((int32_t)1367130551)    /* 2/pi * 2^31 (int32: one SMULL) */
 #define TWO_PI_Q29 INT64_C(3373259426)           /* 2 pi * 2^29 = 3373259426.13 */
 
 /* round(p / 2^s), ties away from zero (arithmetic >> as in fx.c); s >= 1. */
@@ -83,8 +83,11 @@ static void sincos_octant(int32_t r_q31, int64_t *s_q62, int64_t *c_q62)
  */
 static void sincos_q59(int64_t x_q59, int32_t *sin_q1_30, int32_t *cos_q1_30)
 {
-    const int32_t x_q28 = (int32_t)(x_q59 >> 31);
-    const int64_t kx = (int64_t)x_q28 * TWO_OVER_PI_Q31; /* Q.59 */
+    /* low word of (x >> 31) taken through uint32_t: a plain int32 for the SMULL below
+     * (from "(int32_t)(x >> 31)" GCC 12 derives the high word from x and emits
+     * umull + mla: the 64x64 pitfall) */
+    const int32_t x_q28 = (int32_t)(uint32_t)((uint64_t)x_q59 >> 31);
+    const int64_t kx = (int64_t)x_q28 * (int64_t)TWO_OVER_PI_Q31; /* Q.59 */
     const int32_t k = (int32_t)rsh(kx, 59u);            /* in [-5, 5] */
     const int64_t r_q59 = x_q59 - (int64_t)k * HALF_PI_Q59;
     const int32_t r_q31 = (int32_t)rsh(r_q59, 28u);

@@ -97,10 +97,11 @@ static model_fx_err_t inertia_from(const model_fx_params_t *p, q1_30_t c12, q1_3
     out->c13 = c13;
     out->d12 = fx_neg(fx_mul(p->d12c, c12, 30u));
     out->d13 = fx_mul(p->d13c, c13, 30u);
-    const int64_t c12sq = rsh((int64_t)c12 * (int64_t)c12, 30u); /* Q1.30, <= 2^30 */
-    const int64_t c13sq = rsh((int64_t)c13 * (int64_t)c13, 30u);
+    const int32_t c12sq = (int32_t)rsh((int64_t)c12 * (int64_t)c12, 30u); /* Q1.30, <= 2^30 */
+    const int32_t c13sq = (int32_t)rsh((int64_t)c13 * (int64_t)c13, 30u);
     /* Q.54: each term < 2^61, the sum < 3 2^61 */
-    const int64_t det54 = (int64_t)p->p0 * (INT64_C(1) << 30) - (int64_t)p->p12 * c12sq - (int64_t)p->p13 * c13sq;
+    const int64_t det54 = (int64_t)p->p0 * (INT64_C(1) << 30) - (int64_t)p->p12 * (int64_t)c12sq
+                          - (int64_t)p->p13 * (int64_t)c13sq;
     out->det = sat(rsh(det54, 30u), &s);
     if (out->det <= 0) return MODEL_FX_ESINGULAR;
     return s ? MODEL_FX_ESAT : MODEL_FX_OK;
@@ -156,7 +157,7 @@ static int64_t div_round(int64_t n, int64_t d)
     const uint64_t un = (uint64_t)(n < 0 ? -n : n);
     const uint64_t ud = (uint64_t)d;
     uint64_t q = un / ud;
-    const uint64_t r = un - q * ud;
+    const uint64_t r = un % ud; /* one __aeabi_uldivmod gives both */
     if (r >= ud - r) q++;
     return n < 0 ? -(int64_t)q : (int64_t)q;
 }
@@ -175,7 +176,7 @@ static model_fx_err_t solve_fb(const model_fx_params_t *p, const model_fx_inerti
     /* det D x1, 27 + fb fraction bits; |.| < 3 2^61 */
     const int64_t num = (int64_t)p->ef * (int64_t)b[0] + (int64_t)c2 * (int64_t)b[1] - (int64_t)c3 * (int64_t)b[2];
     /* (27 + fb) - 24 - (fb - 20) = 23 fraction bits */
-    const int64_t den = (int64_t)in->det * ((int64_t)1 << (fb - 20u));
+    const int64_t den = (int64_t)((uint64_t)(uint32_t)in->det << (fb - 20u)); /* det > 0 here */
     x[0] = sat(div_round(num, den), &s);
     const q4_27_t k2 = fx_mul(p->r12, in->c12, 30u); /* -D12 / D22 */
     const q4_27_t k3 = fx_mul(p->r13, in->c13, 30u); /* D13 / D33 */
