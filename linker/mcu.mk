@@ -44,7 +44,7 @@ MCU_IMAGES_HW :=
 # sources per image (besides the HAL and board)
 MCU_SRC_selftest      := tests/mcu/selftest.c
 MCU_SRC_faulttest     := tests/mcu/faulttest.c
-MCU_SRC_pil_qddot     := tests/mcu/pil_qddot.c $(MCU_CTL_SRCS)
+MCU_SRC_pil_qddot     := tests/mcu/pil_qddot.c $(MCU_BUILD)/gen/pil_qddot_vec.c $(MCU_CTL_SRCS)
 MCU_SRC_pil_qddot_bad := tests/mcu/pil_qddot.c $(MCU_BUILD)/gen/pil_qddot_bad.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_qddot   := tests/mcu/bench_qddot.c tests/mcu/bench_mark.c $(MCU_CTL_SRCS)
 MCU_SRC_pil_fw        := tests/mcu/pil_fw.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)
