@@ -18,6 +18,7 @@
  * that file must report a mismatch at K (proves the comparison can fail).
  */
 
+
 #define PILGEN_DEFAULT_N 256u
 #define PILGEN_MAX_N 4096u
 
