@@ -2,12 +2,14 @@
 /* SPDX-License-Identifier: MIT */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "lineio.h"
 #include "model.h"
+#include "model_fx.h"
 
 #define EXIT_BAD 2
 
@@ -160,14 +162,61 @@ static int parse_args(int argc, char **argv, options_t *o)
     return 0;
 }
 
-/* Fixed-point qddot: ddq from model_fx_qddot, in decimals. Returns 0 or -1 with why. */
+/* Weak until model/model_fx.c is in the tree: the command still links and says what is
+ * missing (the same arrangement as cmd_pilgen.c). */
+model_fx_err_t model_fx_qddot(const model_fx_params_t *p, const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3],
+                              const q9_22_t u_nm[2], q8_23_t ddq_rad_s2[3]) __attribute__((weak));
+extern const model_fx_params_t MODEL_FX_PARAMS_DEFAULT __attribute__((weak));
+
+/* x to the nearest Q(31-f).f integer; -1 if it does not fit (no silent saturation). */
+static int to_fx(double x, int frac_bits, int32_t *out)
+{
+    const double v = nearbyint(ldexp(x, frac_bits));
+    if (!(v >= (double)INT32_MIN && v <= (double)INT32_MAX)) return -1;
+    *out = (int32_t)v;
+    return 0;
+}
+
+static int params_are_default(const model_params_t *p)
+{
+    const model_params_t *d = &MODEL_PARAMS_DEFAULT;
+    return p->r_m == d->r_m && p->l_m == d->l_m && p->m_kg == d->m_kg && p->mh_kg == d->mh_kg &&
+           p->mt_kg == d->mt_kg && p->g_m_s2 == d->g_m_s2;
+}
+
+/* Fixed-point qddot: angles wrapped to [-pi, pi] (the model depends on them only through
+ * sin and cos), then rounded to Q2.29, rates to Q5.26, torques to Q9.22; ddq from
+ * model_fx_qddot in Q8.23, printed as decimals. Returns 0 or -1 with why. */
 static int fixed_qddot(const model_params_t *p, const double in[8], double ddq[3], char *why, size_t why_len)
 {
-    (void)p;
-    (void)in;
-    (void)ddq;
-    snprintf(why, why_len, "the fixed-point model is not built in yet");
-    return -1;
+    static const char *const names[8] = {"q1", "q2", "q3", "dq1", "dq2", "dq3", "u1", "u2"};
+    if (model_fx_qddot == NULL || &MODEL_FX_PARAMS_DEFAULT == NULL) {
+        snprintf(why, why_len, "the fixed-point model is not built in yet (model/model_fx.c missing)");
+        return -1;
+    }
+    if (!params_are_default(p)) {
+        snprintf(why, why_len, "--fixed supports the default parameters only in this build");
+        return -1;
+    }
+    int32_t fx[8];
+    for (int i = 0; i < 8; i++) {
+        const int f = i < 3 ? FX_F_Q2_29 : (i < 6 ? FX_F_Q5_26 : FX_F_Q9_22);
+        const double x = i < 3 ? remainder(in[i], 2.0 * M_PI) : in[i];
+        if (to_fx(x, f, &fx[i]) != 0) {
+            snprintf(why, why_len, "%s = %g outside the fixed-point range of Q%d.%d (+-%g)", names[i], in[i],
+                     31 - f, f, ldexp(1.0, 31 - f));
+            return -1;
+        }
+    }
+    q8_23_t out[3];
+    const model_fx_err_t e = model_fx_qddot(&MODEL_FX_PARAMS_DEFAULT, fx, fx + 3, fx + 6, out);
+    if (e != MODEL_FX_OK) {
+        snprintf(why, why_len, "fixed-point model: %s",
+                 e == MODEL_FX_ESAT ? "an intermediate saturated" : "det D out of range");
+        return -1;
+    }
+    for (int i = 0; i < 3; i++) ddq[i] = ldexp((double)out[i], -FX_F_Q8_23);
+    return 0;
 }
 
 /* Evaluate one record; out/n_out receive the results. Returns 0 or -1 with why. */
