@@ -275,7 +275,7 @@ int gait_write_header(const char *path, const gait_t *g, const char *name, const
     fprintf(f, "/* SPDX-License-Identifier: MIT */\n");
     fprintf(f, "/* Generated from %s by: %s\n * (host_sim/gait_io.c gait_write_header). Values in rad; FX_Q2_29 rounds to nearest. */\n",
             source, command);
-    fprintf(f, "#ifndef GAIT_%s_H\n#define GAIT_%s_H\n\n#include \"gait.h\"\n\n", up, up);
+    fprintf(f, "#ifndef FIRMWARE_GAIT_%s_H\n#define FIRMWARE_GAIT_%s_H\n\n#include \"gait.h\"\n\n", up, up);
     fprintf(f, "#define GAIT_%s_INIT { \\\n    .degree = %d, \\\n    .alpha_rad = { \\\n", up, g->degree);
     for (int k = 0; k < 2; k++) {
         fprintf(f, "        { /* %s */ \\\n", k == 0 ? "torso theta3" : "swing theta2");
@@ -287,7 +287,7 @@ int gait_write_header(const char *path, const gait_t *g, const char *name, const
     fprintf(f, "    }, \\\n    .theta1_plus_rad = FX_Q2_29(%.17g), \\\n", g->theta1_plus_rad);
     fprintf(f, "    .theta1_minus_rad = FX_Q2_29(%.17g), \\\n", g->theta1_minus_rad);
     fprintf(f, "    .ds_dtheta1_per_rad = FX_Q5_26(%.17g), \\\n}\n\n", 1.0 / (g->theta1_minus_rad - g->theta1_plus_rad));
-    fprintf(f, "#endif /* GAIT_%s_H */\n", up);
+    fprintf(f, "#endif /* FIRMWARE_GAIT_%s_H */\n", up);
     if (fclose(f) != 0) return fail(err, n, "%s: write error", path);
     return 0;
 }

@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "gait_book.h"
+#include "gait_textbook.h"
 #include "ref_ctl.h"
 
 /* The published outputs, evaluated directly from model-notes.md (independent of the

@@ -11,7 +11,7 @@
 
 #include <cmocka.h>
 
-#include "gait_book.h"
+#include "gait_textbook.h"
 #include "gait_io.h"
 
 static void test_round_trip_is_exact(void **state)

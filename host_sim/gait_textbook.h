@@ -1,7 +1,7 @@
-/* gait_book.h - the textbook example gait of model-notes.md, converted exactly to Bezier form */
+/* gait_textbook.h - the textbook example gait of model-notes.md, converted exactly to Bezier form */
 /* SPDX-License-Identifier: MIT */
-#ifndef GAIT_BOOK_H
-#define GAIT_BOOK_H
+#ifndef GAIT_TEXTBOOK_H
+#define GAIT_TEXTBOOK_H
 
 #include "gait.h"
 
@@ -21,4 +21,4 @@ int gait_poly_to_bezier(const double *c, int n_coef, double th_plus_rad, double 
 /* The book gait: degree 5, theta1+ = -pi/8, theta1- = pi/8, torso cubic elevated to 5. */
 void gait_book(gait_t *g);
 
-#endif /* GAIT_BOOK_H */
+#endif /* GAIT_TEXTBOOK_H */
