@@ -37,8 +37,15 @@ run_one() { # $1 label, $2.. command
     fi
 }
 
-for t in "$BUILD"/host/tests/test_*; do [ -x "$t" ] && run_one "host/$(basename "$t")" "$t"; done
-for t in "$BUILD"/asan/tests/test_*; do [ -x "$t" ] && run_one "asan/$(basename "$t")" "$t"; done
+# only the tests whose source is in the tree (a stale binary in $BUILD is not a test)
+for v in host asan; do
+    for src in tests/test_*.c; do
+        [ -f "$src" ] || continue
+        name=$(basename "$src" .c)
+        if [ -x "$BUILD/$v/tests/$name" ]; then run_one "$v/$name" "$BUILD/$v/tests/$name"
+        else failed=$((failed + 1)); failed_names="$failed_names $v/$name"; echo "FAIL  $v/$name (not built)"; fi
+    done
+done
 for s in tests/check_*.sh; do [ -f "$s" ] && run_one "$(basename "$s" .sh)" sh "$s"; done
 
 [ -n "$failed_names" ] && echo "failed:$failed_names"
