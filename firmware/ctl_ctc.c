@@ -12,6 +12,10 @@ ctl_err_t ctl_ctc(const gait_fx_t *gait, const model_fx_params_t *model, const c
 {
     static const q5_26_t zero_rate[3] = {0, 0, 0};
     q9_22_t g_nm[3];
-    model_fx_bias(model, q_rad, zero_rate, g_nm); /* G(q), eq (5) */
+    if (model_fx_bias(model, q_rad, zero_rate, g_nm) != MODEL_FX_OK) { /* G(q), eq (5) */
+        out->u_nm[0] = 0;
+        out->u_nm[1] = 0;
+        return CTL_ENUMERIC;
+    }
     return ctl_linearise(gait, model, gains, q_rad, dq_rad_s, g_nm, out);
 }

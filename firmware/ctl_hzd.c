@@ -107,7 +107,11 @@ ctl_err_t ctl_hzd(const gait_fx_t *gait, const model_fx_params_t *model, const c
                   const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out)
 {
     q9_22_t bias_nm[3];
-    model_fx_bias(model, q_rad, dq_rad_s, bias_nm); /* C dq + G, eqs (4)-(5) */
+    if (model_fx_bias(model, q_rad, dq_rad_s, bias_nm) != MODEL_FX_OK) { /* C dq + G, eqs (4)-(5) */
+        out->u_nm[0] = 0;
+        out->u_nm[1] = 0;
+        return CTL_ENUMERIC;
+    }
     return ctl_linearise(gait, model, gains, q_rad, dq_rad_s, bias_nm, out);
 }
 

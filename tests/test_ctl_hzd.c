@@ -1,0 +1,273 @@
+/* test_ctl_hzd.c - fixed-point HZD and CTC laws vs the double reference, decoupling check through the double model */
+/* SPDX-License-Identifier: MIT */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "ctl.h"
+#include "gaits.h"
+#include "model.h"
+#include "model_fx.h"
+#include "ref_ctl.h"
+
+#define P29 (1.0 / 536870912.0)
+#define P30 (0.5 * P29)
+#define P28 (2.0 * P29)
+#define P26 (8.0 * P29)
+#define P23 (64.0 * P29)
+#define P22 (128.0 * P29)
+
+static const ctl_gains_t GAINS = {FX_Q16_15(100.0), FX_Q16_15(20.0)};
+
+static double urand(double lo, double hi) { return lo + (hi - lo) * ((double)rand() / (double)RAND_MAX); }
+
+/* The firmware gait as the reference sees it: the same (already rounded) numbers. */
+static ref_gait_t ref_gait_of(const gait_fx_t *g)
+{
+    ref_gait_t r;
+    memset(&r, 0, sizeof r);
+    r.degree = g->degree;
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i <= g->degree; i++) r.alpha_rad[k][i] = g->alpha_rad[k][i] * P29;
+    r.theta1_plus_rad = g->theta1_plus_rad * P29;
+    r.theta1_minus_rad = g->theta1_minus_rad * P29;
+    return r;
+}
+
+static ref_ctl_cfg_t ref_cfg(ref_law_t law)
+{
+    ref_ctl_cfg_t c;
+    ref_ctl_cfg_default(&c);
+    c.law = law;
+    c.fb = REF_FB_PD;
+    c.kp_per_s2 = 100.0;
+    c.kd_per_s = 20.0;
+    c.u_max_nm = 0.0; /* compare before saturation */
+    return c;
+}
+
+/* A random state near the book gait: on the constraint surface plus output errors up
+ * to 0.05 rad and rate errors up to 0.5 rad/s; stance rate 0.8 .. 2.2 rad/s. Returned
+ * both as the fixed-point inputs and as the doubles they represent exactly. */
+static void random_state(const ref_gait_t *rg, q2_29_t qf[3], q5_26_t dqf[3], double q[3], double dq[3])
+{
+    double s = urand(0.02, 0.98), b0[3], b1[3];
+    double sp = 1.0 / (rg->theta1_minus_rad - rg->theta1_plus_rad);
+    ref_bezier(rg->alpha_rad[0], rg->degree, s, b0);
+    ref_bezier(rg->alpha_rad[1], rg->degree, s, b1);
+    double qq[3] = {rg->theta1_plus_rad + s / sp, b1[0] + urand(-0.05, 0.05), b0[0] + urand(-0.05, 0.05)};
+    double d1 = urand(0.8, 2.2);
+    double dd[3] = {d1, b1[1] * sp * d1 + urand(-0.5, 0.5), b0[1] * sp * d1 + urand(-0.5, 0.5)};
+    for (int i = 0; i < 3; i++) {
+        qf[i] = (q2_29_t)lround(qq[i] / P29);
+        dqf[i] = (q5_26_t)lround(dd[i] / P26);
+        q[i] = qf[i] * P29;
+        dq[i] = dqf[i] * P26;
+    }
+}
+
+/*
+ * Tolerances. The double reference and the fixed-point law differ by (1) the
+ * fixed-point model (D, C dq + G: a few LSB of Q6.25 / Q9.22, about 1e-6 N m; the
+ * solve to Q8.23 adds 1.2e-7 rad/s^2), (2) the Bezier rounding (a few LSB, measured in
+ * test_ctl_bezier) and (3) the ds/dtheta1 constant, rounded to Q5.26 (relative 1e-8).
+ * Propagated through (Lg Lf h)^-1 (entries <= 5 near the gait, model-notes.md) and
+ * |v - Lf^2 h| <= ~60, each contributes a few 1e-6 to 1e-5 N m; we allow 2e-4 N m
+ * (840 LSB of Q9.22, 3e-6 of u_max; measured worst about 2e-5). y: 16 LSB of Q2.29;
+ * dy: 1e-6 rad/s.
+ */
+#define TOL_U_NM 2e-4
+#define TOL_Y_RAD (16 * P29)
+#define TOL_DY_RAD_S 1e-6
+#define TOL_DET 1e-6
+
+static void compare_with_reference(ref_law_t law)
+{
+    srand(law == REF_LAW_HZD ? 4242 : 4343);
+    const gait_fx_t *g = &GAIT_BOOK;
+    ref_gait_t rg = ref_gait_of(g);
+    ref_ctl_cfg_t rc = ref_cfg(law);
+    double worst_u = 0.0;
+    for (int n = 0; n < 500; n++) {
+        q2_29_t qf[3];
+        q5_26_t dqf[3];
+        double q[3], dq[3];
+        random_state(&rg, qf, dqf, q, dq);
+        ctl_out_t out;
+        ctl_err_t e = (law == REF_LAW_HZD) ? ctl_hzd(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out)
+                                           : ctl_ctc(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out);
+        assert_int_equal(e, CTL_OK);
+        double u_ref[2];
+        ref_ctl_out_t ro;
+        assert_int_equal(ref_ctl_step(&rg, &rc, q, dq, u_ref, &ro), 0);
+        assert_true(fabs(out.s * P30 - ro.s) <= 1e-8);
+        for (int k = 0; k < 2; k++) {
+            assert_true(fabs(out.y_rad[k] * P29 - ro.y_rad[k]) <= TOL_Y_RAD);
+            assert_true(fabs(out.dy_rad_s[k] * P26 - ro.dy_rad_s[k]) <= TOL_DY_RAD_S);
+            double eu = fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]);
+            worst_u = fmax(worst_u, eu);
+            assert_true(eu <= TOL_U_NM);
+        }
+        assert_true(fabs(out.det_lglfh * P26 - ro.det_lglfh) <= TOL_DET);
+    }
+    print_message("%s: worst |u_fx - u_ref| = %.3g N m over 500 states\n", law == REF_LAW_HZD ? "hzd" : "ctc", worst_u);
+}
+
+static void test_hzd_matches_reference_near_the_gait(void **state)
+{
+    (void)state;
+    compare_with_reference(REF_LAW_HZD);
+}
+
+static void test_ctc_matches_reference_near_the_gait(void **state)
+{
+    (void)state;
+    compare_with_reference(REF_LAW_CTC);
+}
+
+/* y_ddot from the double model (model/, independent of both controllers): with
+ * q_a = (theta3, theta2), y_k = q_a,k - b_k(s(theta1)):
+ * y_ddot_k = ddq_{a_k} - b_k' s' ddtheta1 - b_k'' (s' dtheta1)^2. */
+static void ydd_from_model(const ref_gait_t *rg, const double q[3], const double dq[3], const double u[2],
+                           double ydd[2], double hdinv_cdq[2])
+{
+    double ddq[3], cdq[3], x[3], b[2][3];
+    model_qddot(&MODEL_PARAMS_DEFAULT, q, dq, u, ddq);
+    model_Cdq(&MODEL_PARAMS_DEFAULT, q, dq, cdq);
+    model_solve_D(&MODEL_PARAMS_DEFAULT, q, cdq, x);
+    double sp = 1.0 / (rg->theta1_minus_rad - rg->theta1_plus_rad);
+    double s = fmin(1.0, fmax(0.0, (q[0] - rg->theta1_plus_rad) * sp));
+    for (int k = 0; k < 2; k++) ref_bezier(rg->alpha_rad[k], rg->degree, s, b[k]);
+    const int a[2] = {2, 1};
+    for (int k = 0; k < 2; k++) {
+        ydd[k] = ddq[a[k]] - b[k][1] * sp * ddq[0] - b[k][2] * sp * sp * dq[0] * dq[0];
+        hdinv_cdq[k] = x[a[k]] - b[k][1] * sp * x[0]; /* H D^-1 C dq */
+    }
+}
+
+/*
+ * The decoupling itself: applying the fixed-point u to the double model gives
+ * y_ddot = v exactly in exact arithmetic (hzd), and y_ddot = v - H D^-1 C dq for ctc
+ * (its documented neglected term). Tolerance: u is within 2e-4 N m of exact (above),
+ * |D^-1 B| <= 2.1 and |H| <= ~4, so y_ddot is within 2e-3 rad/s^2 (measured ~4e-6).
+ */
+static void test_closed_loop_gives_ydd_equal_v(void **state)
+{
+    (void)state;
+    srand(99);
+    const gait_fx_t *g = &GAIT_BOOK;
+    ref_gait_t rg = ref_gait_of(g);
+    double worst[2] = {0, 0};
+    for (int n = 0; n < 300; n++) {
+        q2_29_t qf[3];
+        q5_26_t dqf[3];
+        double q[3], dq[3], ydd[2], hcdq[2];
+        random_state(&rg, qf, dqf, q, dq);
+        ctl_out_t oh, oc;
+        assert_int_equal(ctl_hzd(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &oh), CTL_OK);
+        assert_int_equal(ctl_ctc(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &oc), CTL_OK);
+        for (int law = 0; law < 2; law++) {
+            const ctl_out_t *o = law == 0 ? &oh : &oc;
+            double u[2] = {o->u_nm[0] * P22, o->u_nm[1] * P22};
+            ydd_from_model(&rg, q, dq, u, ydd, hcdq);
+            for (int k = 0; k < 2; k++) {
+                /* v in double from the fixed-point y, dy (checked against the reference above) */
+                double v = -100.0 * o->y_rad[k] * P29 - 20.0 * o->dy_rad_s[k] * P26;
+                double expect = (law == 0) ? v : v - hcdq[k];
+                double e = fabs(ydd[k] - expect);
+                worst[law] = fmax(worst[law], e);
+                assert_true(e <= 2e-3);
+            }
+        }
+    }
+    print_message("worst |ydd - v|: hzd %.3g, ctc (minus H D^-1 C dq) %.3g rad/s^2\n", worst[0], worst[1]);
+}
+
+/* det Lg Lf h with H = [[h0, 0, 1], [h1, 1, 0]] and rows r_i of D^-1 B is
+ * det(h0 r1 + r3, h1 r1 + r2) = h0 det(r1, r2) + h1 det(r3, r1) + det(r3, r2): linear in
+ * (h0, h1). A gait with the minimum-norm (h0, h1) making it 0 at the phase-0.5 state of
+ * the book gait (D^-1 B from the double model): linear Bezier curves through that state
+ * with slopes b_k' = -h_k / s'. Returns the gait and the state. */
+static gait_fx_t singular_gait(double q[3])
+{
+    gait_fx_t g = GAIT_BOOK;
+    ref_gait_t rg = ref_gait_of(&g);
+    double sp = 1.0 / (rg.theta1_minus_rad - rg.theta1_plus_rad), b0[3], b1[3];
+    ref_bezier(rg.alpha_rad[0], rg.degree, 0.5, b0);
+    ref_bezier(rg.alpha_rad[1], rg.degree, 0.5, b1);
+    q[0] = rg.theta1_plus_rad + 0.5 / sp;
+    q[1] = b1[0];
+    q[2] = b0[0];
+    double r[3][2];
+    for (int j = 0; j < 2; j++) {
+        double b[3] = {j == 0 ? -1.0 : 0.0, j == 1 ? -1.0 : 0.0, 1.0}, x[3];
+        model_solve_D(&MODEL_PARAMS_DEFAULT, q, b, x);
+        for (int i = 0; i < 3; i++) r[i][j] = x[i];
+    }
+    double A = r[0][0] * r[1][1] - r[0][1] * r[1][0];
+    double B = r[2][0] * r[0][1] - r[2][1] * r[0][0];
+    double C = r[2][0] * r[1][1] - r[2][1] * r[1][0];
+    double h0 = -C * A / (A * A + B * B), h1 = -C * B / (A * A + B * B);
+    double slope[2] = {-h0 / sp, -h1 / sp}, mid[2] = {q[2], q[1]};
+    assert_true(fabs(slope[0]) < 20.0 && fabs(slope[1]) < 20.0); /* inside Q5.26 */
+    g.degree = 3;
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i <= 6; i++)
+            g.alpha_rad[k][i] = (i <= 3) ? (q2_29_t)lround((mid[k] + slope[k] * (i / 3.0 - 0.5)) / P29) : 0;
+    return g;
+}
+
+static void test_singular_decoupling_is_reported_and_gives_zero_torque(void **state)
+{
+    (void)state;
+    double q[3];
+    gait_fx_t g = singular_gait(q);
+    q2_29_t qf[3];
+    q5_26_t dqf[3] = {FX_Q5_26(1.5), 0, 0};
+    for (int i = 0; i < 3; i++) qf[i] = (q2_29_t)lround(q[i] / P29);
+    ctl_out_t out;
+    assert_int_equal(ctl_hzd(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_ESINGULAR);
+    assert_true(fabs(out.det_lglfh * P26) < 1e-3);
+    assert_int_equal(out.u_nm[0], 0);
+    assert_int_equal(out.u_nm[1], 0);
+    assert_int_equal(ctl_ctc(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_ESINGULAR);
+    /* on the book gait the same state is far from singular: det in model-notes' range */
+    assert_int_equal(ctl_hzd(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
+    assert_true(out.det_lglfh * P26 > -0.7 && out.det_lglfh * P26 < -0.3);
+}
+
+static void test_saturation_clips_at_u_max_and_reports_it(void **state)
+{
+    (void)state;
+    const q9_22_t umax = FX_Q9_22(65.0);
+    q9_22_t u[2] = {FX_Q9_22(100.0), FX_Q9_22(-300.0)};
+    assert_true(ctl_saturate(u, umax));
+    assert_int_equal(u[0], umax);
+    assert_int_equal(u[1], -umax);
+    q9_22_t w[2] = {umax, FX_Q9_22(-64.9)};
+    assert_false(ctl_saturate(w, umax)); /* exactly u_max is not clipped */
+    assert_int_equal(w[0], umax);
+    assert_int_equal(w[1], FX_Q9_22(-64.9));
+    q9_22_t x[2] = {FX_Q9_22(3.0), FX_Q9_22(65.5)};
+    assert_true(ctl_saturate(x, umax));
+    assert_int_equal(x[0], FX_Q9_22(3.0));
+    assert_int_equal(x[1], umax);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_hzd_matches_reference_near_the_gait),
+        cmocka_unit_test(test_ctc_matches_reference_near_the_gait),
+        cmocka_unit_test(test_closed_loop_gives_ydd_equal_v),
+        cmocka_unit_test(test_singular_decoupling_is_reported_and_gives_zero_torque),
+        cmocka_unit_test(test_saturation_clips_at_u_max_and_reports_it),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
