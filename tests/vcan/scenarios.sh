@@ -1,0 +1,153 @@
+#!/bin/sh
+# scenarios.sh - the stand-in drives and the SocketCAN backend over a real vcan0 (run by check_vcan.sh, inside vm.sh)
+# SPDX-License-Identifier: MIT
+# Each scenario runs biped-drives and biped-fwcan (lockstep: deterministic under TCG),
+# captures the bus with candump -L and checks counts, order and decodes. Exit 0 = all pass.
+set -u
+B=${BUILD:-build}/host
+T=$(mktemp -d /tmp/biped-vcan.XXXXXX)
+fails=0
+ok() { echo "ok   - $*"; }
+no() { echo "FAIL - $*"; fails=$((fails + 1)); }
+check() { # description, then a shell condition
+    d=$1; shift
+    if eval "$@"; then ok "$d"; else no "$d  [$*]"; fi
+}
+kv() { sed -n "s/.*[ {]$1=\([^ }]*\).*/\1/p" "$2" | tail -n 1; }  # key file
+cnt() { grep -c "$1" "$2"; }
+dump_start() { candump -L -r 8388608 vcan0 >"$T/$1.log" 2>"$T/$1.cderr" & dump_pid=$!; sleep 0.2; }
+# first tick whose line says "mode M" (-99999 if none); the tick lines come from biped-fwcan --print
+first_mode() { awk -v m="$1" '$5 == "mode" && $6 == m {print $2; f=1; exit} END {if (!f) print -99999}' "$2"; }
+dump_stop() { sleep 0.2; kill $dump_pid 2>/dev/null; wait $dump_pid 2>/dev/null; }
+
+# 1. Nominal exchange: 100 ticks, torques 1.5 / -1.5 N m.
+dump_start nominal
+$B/biped-drives --ticks 100 2>"$T/d1.err" &
+dp=$!
+sleep 0.2
+$B/biped-fwcan --lockstep --ticks 100 --torque 1.5,-1.5 >"$T/f1.out" 2>&1
+wait $dp
+dump_stop
+L=$T/nominal.log
+check "nominal: host ends in mode ok, no miss" '[ "$(kv mode $T/f1.out)" = ok ] && [ "$(kv missedA $T/f1.out)" = 0 ] && [ "$(kv missedB $T/f1.out)" = 0 ]'
+# per drive: the poll of tick 0 (zero command), one per loop iteration (enter, then torque), exit at shutdown
+check "nominal: 102 frames to each drive" '[ $(cnt " 001#" $L) = 102 ] && [ $(cnt " 002#" $L) = 102 ]'
+check "nominal: 200 replies and 100 IMU frames (the drives stop after 100 ticks)" '[ $(cnt " 000#" $L) = 200 ] && [ $(cnt " 080#" $L) = 100 ]'
+# Order: zero command first (a drive that remembers must not see torque at enter), then enter.
+check "nominal: zero command, then enter motor mode" \
+    '[ "$(grep " 001#" $L | sed -n 1p | cut -d" " -f3)" = 001#7FFF7FF0000007FF ] && [ "$(grep " 001#" $L | sed -n 2p | cut -d" " -f3)" = 001#FFFFFFFFFFFFFFFC ]'
+# +1.5 N m at +-65: floor(66.5*4095/130) = 2094 = 0x82E; -1.5: floor(63.5*4095/130) = 2000 = 0x7D0.
+check "nominal: torque commands decode to +-1.5 N m (99 each)" \
+    '[ $(cnt "001#7FFF7FF00000082E" $L) = 99 ] && [ $(cnt "002#7FFF7FF0000007D0" $L) = 99 ]'
+check "nominal: last frames are exit motor mode" '[ "$(grep -E " 00[12]#" $L | tail -n 2 | cut -d"#" -f2 | sort -u)" = FFFFFFFFFFFFFFFD ]'
+# Every reply follows its command: in each tick the pattern is 001, 000(b0=01), 002, 000(b0=02), 080.
+# Per tick (frames up to each IMU frame): one command per drive, one reply per drive, each
+# reply after its own command and naming its drive in b0.
+seq_ok=$(cut -d" " -f3 $L | cut -c1-6 | awk '
+    /^001#/ {c1 = NR} /^002#/ {c2 = NR}
+    /^000#01/ {r1 = NR; n1++} /^000#02/ {r2 = NR; n2++}
+    /^080#/ {if (c1 && c2 && r1 > c1 && r2 > c2 && n1 == 1 && n2 == 1) ok++; c1 = c2 = r1 = r2 = n1 = n2 = 0}
+    END {print ok + 0}')
+check "nominal: every tick has command, reply(b0=01) and command, reply(b0=02) before the IMU ($seq_ok of 100)" '[ $seq_ok = 100 ]'
+
+# 2. Injected frames are counted and ignored.
+dump_start inject
+$B/biped-drives 2>"$T/d2.err" &
+dp=$!
+sleep 0.2
+$B/biped-fwcan --lockstep --ticks 1500 >"$T/f2.out" 2>&1 &
+fp=$!
+sleep 0.5
+cansend vcan0 000#0185         # reply ID, DLC 2
+cansend vcan0 000#05851E7AD8AA2800  # a reply whose b0 names drive 5
+cansend vcan0 123#1122334455667788  # unknown ID (the kernel filter drops it)
+cansend vcan0 00000001#7FFF7FF0000007FF  # extended-ID look-alike of a command
+cansend vcan0 001#7FFF              # a command ID with DLC 2
+cansend vcan0 001#R                 # a remote frame on a command ID
+wait $fp
+kill $dp; wait $dp
+dump_stop
+check "inject: the bus carried the injected frames" '[ $(cnt "123#1122334455667788" $T/inject.log) = 1 ] && [ $(cnt "00000001#" $T/inject.log) = 1 ]'
+check "inject: host counted 1 bad DLC and 1 wrong-drive reply, ended ok" \
+    '[ "$(kv bad_dlc $T/f2.out)" = 1 ] && [ "$(kv bad_drive $T/f2.out)" = 1 ] && [ "$(kv mode $T/f2.out)" = ok ]'
+check "inject: host saw nothing of the unknown/extended IDs (kernel filter)" '[ "$(kv bad_id $T/f2.out)" = 0 ]'
+check "inject: drive A ignored the short command; EFF and RTR look-alikes never reached it" \
+    'grep -q "A{state=[A-Z]* fault=0 replies=[0-9]* ignored=1 " $T/d2.err'
+
+# 3. The drive process dies: degrade, then safe within 20 ms (21 ticks) of the last reply,
+#    exit motor mode to every drive; a restart does not re-enable; the explicit one does.
+dump_start kill
+$B/biped-drives 2>"$T/d3.err" &
+dp=$!
+sleep 0.2
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 1000 --reenable-at 700 --print >"$T/f3.out" 2>&1 &
+fp=$!
+sleep 0.4
+kill -9 $dp; wait $dp 2>/dev/null
+sleep 0.8
+$B/biped-drives 2>"$T/d3b.err" &
+dp=$!
+wait $fp
+kill $dp; wait $dp
+dump_stop
+F=$T/f3.out
+first_deg=$(first_mode degraded $F)
+first_safe=$(first_mode safe $F)
+last_fresh=$(awk -v d="$first_deg" '$5 == "mode" && $2 < d && / ageA 1000 / {t=$2} END {print t+0}' $F)
+echo "     kill: last fresh reply at tick $last_fresh, first degraded $first_deg, first safe $first_safe"
+check "kill: degraded 3 ticks after the last fresh reply" '[ $((first_deg - last_fresh)) -ge 1 ] && [ $((first_deg - last_fresh)) -le 3 ]'
+check "kill: safe within 20 ms (<= 21 ticks) of the last reply" '[ $((first_safe - last_fresh)) -ge 3 ] && [ $((first_safe - last_fresh)) -le 21 ]'
+check "kill: exit motor mode sent to both drives" '[ $(cnt "001#FFFFFFFFFFFFFFFD" $T/kill.log) -ge 1 ] && [ $(cnt "002#FFFFFFFFFFFFFFFD" $T/kill.log) -ge 1 ]'
+mode_before=$(awk '$5 == "mode" && $2 == 699 {print $6}' $F)
+check "kill: still safe just before the explicit re-enable (restart did not re-enable)" '[ "$mode_before" = safe ]'
+# The restarted drives answered ~500 ticks before the re-enable at tick 700; torque commands
+# were applied only after it (1000 - 700 ticks, less the zero/enter ticks).
+applied=$(sed -n 's/.*A{state=[A-Z]* fault=[0-9]* replies=\([0-9]*\) ignored=[0-9]* applied=\([0-9]*\).*/\1 \2/p' $T/d3b.err)
+echo "     kill: restarted drive A: replies, applied = $applied"
+check "kill: the restarted drives applied commands only after the explicit re-enable" \
+    'set -- $applied; [ $1 -gt 350 ] && [ $2 -le 300 ] && [ $2 -ge 290 ]'
+check "kill: after the explicit re-enable the host is ok again" '[ "$(kv mode $F)" = ok ]'
+
+# 4. Dropped replies: 5 % survived; a 5-tick burst degrades and recovers; 25 ticks -> safe.
+$B/biped-drives --ticks 1000 --drop 0.05 --seed 7 2>"$T/d4.err" &
+dp=$!; sleep 0.2
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 1000 >"$T/f4.out" 2>&1; wait $dp
+dropped=$(kv replies_dropped $T/d4.err); missed=$(( $(kv missedA $T/f4.out) + $(kv missedB $T/f4.out) ))
+echo "     drop 5 %: drive dropped $dropped replies, host counted $missed misses"
+check "drop 5 %: no safe state, host misses = drops" '[ "$(kv safe_events $T/f4.out)" = 0 ] && [ $((missed - dropped)) -le 2 ] && [ $((dropped - missed)) -le 2 ] && [ $dropped -gt 20 ]'
+$B/biped-drives --ticks 300 --drop-burst 100:5 2>"$T/d5.err" &
+dp=$!; sleep 0.2
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 300 >"$T/f5.out" 2>&1; wait $dp
+check "burst 5 ticks: degraded once, recovered, never safe" '[ "$(kv degrade_events $T/f5.out)" = 1 ] && [ "$(kv safe_events $T/f5.out)" = 0 ] && [ "$(kv mode $T/f5.out)" = ok ]'
+$B/biped-drives --ticks 300 --drop-burst 100:25 2>"$T/d6.err" &
+dp=$!; sleep 0.2
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 300 >"$T/f6.out" 2>&1; wait $dp
+check "burst 25 ticks: safe (no reply)" '[ "$(kv mode $T/f6.out)" = safe ] && [ "$(kv cause $T/f6.out)" = no ]'
+
+# 5. A drive fault code -> safe state, exit to every drive.
+dump_start fault
+$B/biped-drives --ticks 200 --fault 50:2:4 2>"$T/d7.err" &
+dp=$!; sleep 0.2
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 200 --print >"$T/f7.out" 2>&1; wait $dp
+dump_stop
+check "fault: code 4 (encoder) from drive B -> safe" '[ "$(kv mode $T/f7.out)" = safe ] && grep -q "cause=drive" $T/f7.out && grep -q "faultB 4" $T/f7.out'
+fault_seen=$(awk '$5 == "mode" && / faultB 4 / {print $2; exit}' $T/f7.out)
+check "fault: safe in the tick the fault code arrives, exit to both drives" \
+    '[ -n "$fault_seen" ] && [ "$(first_mode safe $T/f7.out)" = "$fault_seen" ] && [ $(cnt "001#FFFFFFFFFFFFFFFD" $T/fault.log) -ge 1 ] && [ $(cnt "002#FFFFFFFFFFFFFFFD" $T/fault.log) -ge 1 ]'
+
+# 6. Bus-off (an error frame injected below the backend: vcan has no error states).
+$B/biped-drives 2>"$T/d8.err" &
+dp=$!; sleep 0.2
+$B/biped-fwcan --lockstep --ticks 1200 >"$T/f8.out" 2>&1 &
+fp=$!; sleep 0.4
+cansend vcan0 20000040#0000000000000000
+wait $fp; kill $dp; wait $dp
+check "bus-off error frame -> safe (cause bus-off)" '[ "$(kv mode $T/f8.out)" = safe ] && grep -q "cause=bus-off" $T/f8.out'
+
+if [ $fails -ne 0 ]; then
+    echo "scenarios: $fails failed; logs in $T"
+    for f in "$T"/*.err "$T"/f*.out; do echo "== $f"; tail -n 3 "$f"; done
+    exit 1
+fi
+rm -rf "$T"
+echo "scenarios: all passed"
