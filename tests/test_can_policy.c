@@ -1,0 +1,179 @@
+/* test_can_policy.c - the SocketCAN backend's pure logic: validation, stale -> degrade -> safe, latch, re-enable */
+/* SPDX-License-Identifier: MIT */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "../hal/socketcan/can_policy.h"
+#include "can_config.h"
+
+static can_frame8_t reply(uint8_t drive, uint8_t fault)
+{
+    can_reply_t r = {.drive_id = drive, .p_rad = 0, .v_rad_s = 0, .t_nm = 0, .temp_c = 30, .fault = fault};
+    can_frame8_t f = {.id = CAN_CFG_ID_MASTER, .dlc = 8};
+    can_proto_pack_reply(&CAN_PROTO_JOINT_RANGES[0], &r, f.data);
+    return f;
+}
+
+static can_policy_t fresh_policy(void)
+{
+    can_policy_config_t c;
+    can_policy_config_default(&c);
+    can_policy_t p;
+    can_policy_init(&p, &c, 0);
+    assert_true(can_policy_set_motor(&p, true, 0));
+    return p;
+}
+
+/* One tick at time t_us: replies from the drives whose bit is set in mask. */
+static void tick(can_policy_t *p, uint64_t t_us, unsigned mask)
+{
+    for (uint8_t i = 0; i < 2; i++) {
+        if (!(mask & (1u << i))) continue;
+        can_frame8_t f = reply((uint8_t)(i + 1), 0);
+        assert_int_equal(can_policy_rx(p, &f, t_us), CAN_PROTO_OK);
+    }
+    can_policy_end_tick(p, t_us);
+}
+
+static void test_sequence_zero_enter_torque(void **state)
+{
+    (void)state;
+    can_policy_t p = fresh_policy();
+    assert_int_equal(can_policy_next_tx(&p), CAN_POLICY_TX_ZERO);
+    assert_int_equal(can_policy_next_tx(&p), CAN_POLICY_TX_ENTER);
+    assert_int_equal(can_policy_next_tx(&p), CAN_POLICY_TX_TORQUE);
+}
+
+static void test_invalid_frames_are_counted_and_ignored(void **state)
+{
+    (void)state;
+    can_policy_t p = fresh_policy();
+    can_frame8_t f = reply(1, 0);
+    f.dlc = 7;
+    assert_int_equal(can_policy_rx(&p, &f, 0), CAN_PROTO_EDLC);
+    f = reply(5, 0);
+    assert_int_equal(can_policy_rx(&p, &f, 0), CAN_PROTO_EDRIVE);
+    f = reply(1, 0);
+    f.id |= CAN_PROTO_FLAG_EFF;
+    assert_int_equal(can_policy_rx(&p, &f, 0), CAN_PROTO_EID);
+    f.id = 0x123;
+    assert_int_equal(can_policy_rx(&p, &f, 0), CAN_PROTO_EID);
+    assert_int_equal(p.st.bad_dlc, 1);
+    assert_int_equal(p.st.bad_drive, 1);
+    assert_int_equal(p.st.bad_id, 2);
+    assert_false(p.have[0]);
+    /* IMU frame with a flipped bit: bad CRC */
+    can_imu_msg_t m = {0};
+    can_imu_pack(&m, &f);
+    f.data[2] ^= 1;
+    assert_int_equal(can_policy_rx(&p, &f, 0), CAN_PROTO_ECRC);
+    assert_int_equal(p.st.bad_crc, 1);
+}
+
+static void test_newest_reply_per_drive_wins(void **state)
+{
+    (void)state;
+    can_policy_t p = fresh_policy();
+    can_reply_t r = {.drive_id = 2, .p_rad = FX_Q5_26(1.0), .temp_c = 30};
+    can_frame8_t f = {.id = 0, .dlc = 8};
+    can_proto_pack_reply(&CAN_PROTO_JOINT_RANGES[1], &r, f.data);
+    can_policy_rx(&p, &f, 10);
+    r.p_rad = FX_Q5_26(2.0);
+    can_proto_pack_reply(&CAN_PROTO_JOINT_RANGES[1], &r, f.data);
+    can_policy_rx(&p, &f, 20);
+    assert_true(p.last[1].p_rad > FX_Q5_26(1.99) && p.last[1].p_rad < FX_Q5_26(2.01));
+    assert_int_equal(p.last_rx_us[1], 20);
+}
+
+static void test_one_miss_is_stale_three_degrade_recover(void **state)
+{
+    (void)state;
+    can_policy_t p = fresh_policy();
+    tick(&p, 1000, 3);
+    tick(&p, 2000, 1); /* drive B missed once: stale, still OK */
+    assert_int_equal(p.mode, CAN_POLICY_OK);
+    assert_int_equal(p.miss_run[1], 1);
+    tick(&p, 3000, 1);
+    assert_int_equal(p.mode, CAN_POLICY_OK);
+    tick(&p, 4000, 1); /* third in a row */
+    assert_int_equal(p.mode, CAN_POLICY_DEGRADED);
+    (void)can_policy_next_tx(&p);
+    (void)can_policy_next_tx(&p);
+    assert_int_equal(can_policy_next_tx(&p), CAN_POLICY_TX_ZERO); /* degraded: zero torque */
+    tick(&p, 5000, 3);
+    assert_int_equal(p.mode, CAN_POLICY_OK);
+    assert_int_equal(p.st.degrade_events, 1);
+}
+
+static void test_safe_after_20ms_latched_until_reenable(void **state)
+{
+    (void)state;
+    can_policy_t p = fresh_policy();
+    tick(&p, 1000, 3);
+    uint64_t t = 1000;
+    for (int k = 1; k <= 20; k++) tick(&p, t + 1000u * (unsigned)k, 1); /* B silent 20 ms: not yet */
+    assert_int_equal(p.mode, CAN_POLICY_DEGRADED);
+    tick(&p, t + 21000, 1); /* 21 ms > 20 ms */
+    assert_int_equal(p.mode, CAN_POLICY_SAFE);
+    assert_int_equal(p.cause, CAN_POLICY_CAUSE_NO_REPLY);
+    assert_int_equal(can_policy_next_tx(&p), CAN_POLICY_TX_EXIT);
+    /* Replies come back: still safe (latched), enabling is refused. */
+    for (int k = 0; k < 10; k++) tick(&p, 30000u + 1000u * (unsigned)k, 3);
+    assert_int_equal(p.mode, CAN_POLICY_SAFE);
+    assert_false(can_policy_set_motor(&p, true, 40000));
+    assert_int_equal(can_policy_next_tx(&p), CAN_POLICY_TX_EXIT);
+    can_policy_reenable(&p, 41000);
+    assert_int_equal(p.mode, CAN_POLICY_OK);
+    assert_int_equal(can_policy_next_tx(&p), CAN_POLICY_TX_ZERO); /* not in motor mode until asked */
+    assert_true(can_policy_set_motor(&p, true, 41000));
+    assert_int_equal(can_policy_next_tx(&p), CAN_POLICY_TX_ENTER);
+}
+
+static void test_fault_code_and_bus_off_go_safe(void **state)
+{
+    (void)state;
+    can_policy_t p = fresh_policy();
+    can_frame8_t f = reply(1, CAN_FAULT_OVERTEMP);
+    can_policy_rx(&p, &f, 1000);
+    f = reply(2, 0);
+    can_policy_rx(&p, &f, 1000);
+    can_policy_end_tick(&p, 1000);
+    assert_int_equal(p.mode, CAN_POLICY_SAFE);
+    assert_int_equal(p.cause, CAN_POLICY_CAUSE_DRIVE_FAULT);
+    can_policy_t q = fresh_policy();
+    can_policy_error_frame(&q, CAN_POLICY_ERR_CRTL);
+    assert_int_equal(q.mode, CAN_POLICY_OK);
+    can_policy_error_frame(&q, CAN_POLICY_ERR_BUSOFF);
+    assert_int_equal(q.mode, CAN_POLICY_SAFE);
+    assert_int_equal(q.cause, CAN_POLICY_CAUSE_BUS_OFF);
+    assert_int_equal(q.st.err_frames, 2);
+}
+
+static void test_never_heard_drive_goes_safe_after_20ms(void **state)
+{
+    (void)state;
+    can_policy_t p = fresh_policy();
+    for (unsigned k = 1; k <= 20; k++) tick(&p, 1000u * k, 1);
+    assert_true(p.mode != CAN_POLICY_SAFE);
+    tick(&p, 21000, 1);
+    assert_int_equal(p.mode, CAN_POLICY_SAFE);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sequence_zero_enter_torque),
+        cmocka_unit_test(test_invalid_frames_are_counted_and_ignored),
+        cmocka_unit_test(test_newest_reply_per_drive_wins),
+        cmocka_unit_test(test_one_miss_is_stale_three_degrade_recover),
+        cmocka_unit_test(test_safe_after_20ms_latched_until_reenable),
+        cmocka_unit_test(test_fault_code_and_bus_off_go_safe),
+        cmocka_unit_test(test_never_heard_drive_goes_safe_after_20ms),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
