@@ -35,3 +35,9 @@ fuzz-build: $(FUZZ_BINS)
 fuzz: $(FUZZ_BINS)
 	@for f in $(FUZZ_BINS); do echo "fuzz: $$f for $(FUZZ_SECS) s"; mkdir -p $(BUILD)/fuzz/corpus-$$(basename $$f); \
 	  $$f -max_total_time=$(FUZZ_SECS) -print_final_stats=1 $(BUILD)/fuzz/corpus-$$(basename $$f) || exit 1; done
+
+# make bench: bus load from the frames actually sent (and latency over vcan)
+.PHONY: bench-can
+bench-can: $(BUILD)/host/biped-drives $(BUILD)/host/biped-fwcan
+	@BUILD=$(BUILD) sh tests/vcan/bench.sh
+BENCH_DEPS += bench-can
