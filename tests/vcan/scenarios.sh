@@ -50,12 +50,14 @@ seq_ok=$(cut -d" " -f3 $L | cut -c1-6 | awk '
     END {print ok + 0}')
 check "nominal: every tick has command, reply(b0=01) and command, reply(b0=02) before the IMU ($seq_ok of 100)" '[ $seq_ok = 100 ]'
 
-# 2. Injected frames are counted and ignored.
-dump_start inject
+# 2. Injected frames are counted and ignored. (The host runs until SIGTERM, so the
+#    injections land inside the run whatever the machine's speed.)
+candump -L vcan0,123:7FF,00000001:1FFFFFFF >"$T/inject.log" 2>&1 &
+dump_pid=$!
 $B/biped-drives 2>"$T/d2.err" &
 dp=$!
 sleep 0.2
-$B/biped-fwcan --lockstep --ticks 1500 >"$T/f2.out" 2>&1 &
+$B/biped-fwcan --lockstep --ticks 100000000 >"$T/f2.out" 2>&1 &
 fp=$!
 sleep 0.5
 cansend vcan0 000#0185         # reply ID, DLC 2
@@ -64,7 +66,8 @@ cansend vcan0 123#1122334455667788  # unknown ID (the kernel filter drops it)
 cansend vcan0 00000001#7FFF7FF0000007FF  # extended-ID look-alike of a command
 cansend vcan0 001#7FFF              # a command ID with DLC 2
 cansend vcan0 001#R                 # a remote frame on a command ID
-wait $fp
+sleep 0.3
+kill -TERM $fp; wait $fp
 kill $dp; wait $dp
 dump_stop
 check "inject: the bus carried the injected frames" '[ $(cnt "123#1122334455667788" $T/inject.log) = 1 ] && [ $(cnt "00000001#" $T/inject.log) = 1 ]'
@@ -76,11 +79,12 @@ check "inject: drive A ignored the short command; EFF and RTR look-alikes never 
 
 # 3. The drive process dies: degrade, then safe within 20 ms (21 ticks) of the last reply,
 #    exit motor mode to every drive; a restart does not re-enable; the explicit one does.
+RE=2500; NT=2800  # the re-enable tick lies well after the restart on any machine speed
 dump_start kill
 $B/biped-drives 2>"$T/d3.err" &
 dp=$!
 sleep 0.2
-$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 1000 --reenable-at 700 --print >"$T/f3.out" 2>&1 &
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks $NT --reenable-at $RE --print >"$T/f3.out" 2>&1 &
 fp=$!
 sleep 0.4
 kill -9 $dp; wait $dp 2>/dev/null
@@ -98,14 +102,14 @@ echo "     kill: last fresh reply at tick $last_fresh, first degraded $first_deg
 check "kill: degraded 3 ticks after the last fresh reply" '[ $((first_deg - last_fresh)) -ge 1 ] && [ $((first_deg - last_fresh)) -le 3 ]'
 check "kill: safe within 20 ms (<= 21 ticks) of the last reply" '[ $((first_safe - last_fresh)) -ge 3 ] && [ $((first_safe - last_fresh)) -le 21 ]'
 check "kill: exit motor mode sent to both drives" '[ $(cnt "001#FFFFFFFFFFFFFFFD" $T/kill.log) -ge 1 ] && [ $(cnt "002#FFFFFFFFFFFFFFFD" $T/kill.log) -ge 1 ]'
-mode_before=$(awk '$5 == "mode" && $2 == 699 {print $6}' $F)
+mode_before=$(awk -v re=$RE '$5 == "mode" && $2 == re - 1 {print $6}' $F)
 check "kill: still safe just before the explicit re-enable (restart did not re-enable)" '[ "$mode_before" = safe ]'
-# The restarted drives answered ~500 ticks before the re-enable at tick 700; torque commands
-# were applied only after it (1000 - 700 ticks, less the zero/enter ticks).
+# The restarted drives answered many ticks before the re-enable; torque commands were
+# applied only after it (NT - RE ticks, less the zero/enter ticks).
 applied=$(sed -n 's/.*A{state=[A-Z]* fault=[0-9]* replies=\([0-9]*\) ignored=[0-9]* applied=\([0-9]*\).*/\1 \2/p' $T/d3b.err)
 echo "     kill: restarted drive A: replies, applied = $applied"
 check "kill: the restarted drives applied commands only after the explicit re-enable" \
-    'set -- $applied; [ $1 -gt 350 ] && [ $2 -le 300 ] && [ $2 -ge 290 ]'
+    'set -- $applied; [ $1 -gt $((NT - RE + 50)) ] && [ $2 -le $((NT - RE)) ] && [ $2 -ge $((NT - RE - 10)) ]'
 check "kill: after the explicit re-enable the host is ok again" '[ "$(kv mode $F)" = ok ]'
 
 # 4. Dropped replies: 5 % survived; a 5-tick burst degrades and recovers; 25 ticks -> safe.
@@ -138,10 +142,11 @@ check "fault: safe in the tick the fault code arrives, exit to both drives" \
 # 6. Bus-off (an error frame injected below the backend: vcan has no error states).
 $B/biped-drives 2>"$T/d8.err" &
 dp=$!; sleep 0.2
-$B/biped-fwcan --lockstep --ticks 1200 >"$T/f8.out" 2>&1 &
+$B/biped-fwcan --lockstep --ticks 100000000 >"$T/f8.out" 2>&1 &
 fp=$!; sleep 0.4
 cansend vcan0 20000040#0000000000000000
-wait $fp; kill $dp; wait $dp
+sleep 0.3
+kill -TERM $fp; wait $fp; kill $dp; wait $dp
 check "bus-off error frame -> safe (cause bus-off)" '[ "$(kv mode $T/f8.out)" = safe ] && grep -q "cause=bus-off" $T/f8.out'
 
 if [ $fails -ne 0 ]; then
