@@ -1,52 +1,67 @@
-/* cmd_sim.c - biped-sim: run the walker in the lockstep simulator (passive for now) and report each step */
+/* cmd_sim.c - biped-sim: the fixed-point firmware walks the biped in the lockstep host simulator; per-step table, CSV log */
 /* SPDX-License-Identifier: MIT */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
-#include "hal.h"
-#include "sim/hal_sim.h"
+#include "sim_init.h"
 #include "sim_report.h"
+#include "sim_walk.h"
 
 static const char USAGE[] =
     "usage: biped-sim [options]\n"
-    "Walk the three-link biped in the lockstep host simulator and print one table row per step.\n"
-    "Controller: passive (drives enabled, zero torque). Initial state: the impact map applied to\n"
-    "the book gait's pre-impact state q- = (pi/8, -pi/8, 0.49647) rad,\n"
-    "dq- = (1.5499, -2.03162, -0.43151) rad/s, leg A in stance at x = 0 (docs/simulator.md).\n"
+    "The fixed-point firmware (firmware/fw.h, fw_tick at 1 kHz) walks the three-link biped in the\n"
+    "lockstep host simulator (hal/sim, host_sim/plant.h); one table row per step (docs/walking.md).\n"
+    "Start-up: tick 0 runs INIT -> IDLE (healthy sensors, drives on), FW_CMD_WALK, then the WALK step.\n"
+    "Initial state: the gait's periodic orbit just after an impact (its zero-dynamics fixed point\n"
+    "through the impact map; the book gait: its published pre-impact state), leg A in stance at x = 0.\n"
     "\n"
-    "  --steps N       stop after N impacts (default 10; 0 = no limit, needs --duration)\n"
-    "  --duration T    stop at simulated time T s (default 60)\n"
-    "  --impact RULE   contact (default: swing foot reaches the ground in front) or theta\n"
-    "  --theta1d RAD   theta rule: impact when theta1 reaches RAD (default pi/8 = 0.3927)\n"
-    "  --dt H          RK4 step in s (default 1e-4; the tick is split into equal substeps)\n"
-    "  --adaptive      Dormand-Prince 5(4) instead of RK4 (--rtol, --atol; default 1e-10, 1e-12)\n"
-    "  --tick US       control period in us (default 1000)\n"
-    "  --realtime      pace ticks to the wall clock\n"
-    "  --log FILE      write one CSV row per tick (columns below)\n"
-    "  --noise SIGMA   Gaussian noise (rad) on hip encoders and IMU pitch (default 0)\n"
-    "  --seed N        noise seed (default 1)\n"
-    "  --events        print every graze, scuff and penetration event\n"
-    "  --quiet         no table, no summary (errors and the fall message still go to stderr)\n"
-    "  --help          this text\n"
+    "  --steps N         stop after N impacts (default 20; 0 = no limit, needs --duration)\n"
+    "  --duration T      stop at simulated time T s (default 10 + 5 N s; 60 with --steps 0)\n"
+    "  --gait G          default (compiled in, default), book (compiled in), or a .gait FILE\n"
+    "  --controller C    hzd (default) or ctc (docs/controller.md)\n"
+    "  --kp KP --kd KD   PD gains of v = -Kp y - Kd dy (default 100 s^-2, 20 s^-1)\n"
+    "  --impact RULE     contact (default; theta for the book gait): the swing foot reaches the\n"
+    "                    ground in front; theta: theta1 reaches theta1d (the foot may pass below\n"
+    "                    the ground; the simulated contact switch then closes only at that impact)\n"
+    "  --theta1d RAD     theta rule threshold (default: the gait's theta1_minus; book: pi/8)\n"
+    "  --g G             gravity m/s^2 for the plant and the firmware's model (default 9.81)\n"
+    "  --dt H            RK4 step in s (default 1e-4)\n"
+    "  --adaptive        Dormand-Prince 5(4) instead of RK4 (--rtol, --atol; default 1e-10, 1e-12)\n"
+    "  --tick US         control period in us (default 1000)\n"
+    "  --inject K@TICK   inject a fault at a tick (repeatable, up to 8). K: imu-invalid imu-stale\n"
+    "                    hip-a-invalid hip-a-stale hip-b-invalid hip-b-stale contact-invalid\n"
+    "                    contact-stale drive-a drive-b deadline (2 ticks missed)\n"
+    "  --realtime        pace ticks to the wall clock\n"
+    "  --log FILE        write one CSV row per tick (columns below)\n"
+    "  --noise SIGMA     Gaussian noise (rad) on hip encoders and IMU pitch (default 0)\n"
+    "  --seed N          noise seed (default 1)\n"
+    "  --events          print every graze, scuff and penetration event\n"
+    "  --bench           print simulated seconds per wall second and the fw_tick wall time\n"
+    "  --quiet           no table, no summary, no progress (errors and the fall message still\n"
+    "                    go to stderr)\n"
+    "  --help            this text\n"
     "\n"
-    "CSV columns: t_s tick stance_leg(A|B) step th1_rad th2_rad th3_rad dth1_rad_s dth2_rad_s\n"
-    "  dth3_rad_s u1_nm u2_nm tau_a_nm tau_b_nm stance_x_m foot_x_m foot_z_m hip_z_m energy_j\n"
-    "  ctl_s ctl_y1 ctl_y2 ctl_dy1 ctl_dy2 ctl_mode ctl_fault (model labels: 1 stance, 2 swing,\n"
-    "  3 torso; the ctl_* columns are the controller's, empty for the passive run).\n"
+    "CSV columns (one row per tick, tick 0 first): t_s tick stance_leg(A|B) step th1_rad th2_rad\n"
+    "  th3_rad dth1_rad_s dth2_rad_s dth3_rad_s u1_nm u2_nm tau_a_nm tau_b_nm stance_x_m foot_x_m\n"
+    "  foot_z_m hip_z_m energy_j, then the firmware's: ctl_s ctl_y1 ctl_y2 ctl_dy1 ctl_dy2 ctl_mode\n"
+    "  (state 0 INIT 1 IDLE 2 WALK 3 FAULT) ctl_fault (latched fault code, fw_fault.h) ctl_stance\n"
+    "  (A|B, the firmware's belief) ctl_u1_nm ctl_u2_nm ctl_compute_us (HAL time: 0 in lockstep).\n"
+    "  Model labels: 1 stance, 2 swing, 3 torso. Full table: docs/simulator.md.\n"
     "Table: step, impact time, step length, period, speed (length/period), peak |u1| |u2| N m,\n"
     "  impact kinetic-energy loss J, min foot clearance mm outside the mid-stance graze zone,\n"
     "  grazes, firmware faults in the step, impact validity.\n"
-    "Exit: 0 all requested steps walked (or the duration ran out with --steps 0), 1 fall or\n"
-    "  steps not reached, 2 bad arguments.\n";
+    "Exit: 0 all requested steps walked (or the duration ran out with --steps 0) with no firmware\n"
+    "  fault, 1 a fall, a firmware fault or steps not reached, 2 bad arguments.\n";
 
 typedef struct {
-    hal_sim_config_t sim;
-    uint32_t tick_us;
-    const char *log_path;
-    bool quiet, events;
+    sim_walk_cfg_t w;
+    const char *gait_name, *log_path;
+    bool quiet, events, bench, impact_given, theta1d_given, duration_given;
+    double g_m_s2;
 } opts_t;
 
 static int bad_arg(const char *opt, const char *val, const char *want)
@@ -75,138 +90,239 @@ static int whole(const char *opt, const char *val, double lo, double hi, double 
     return rc;
 }
 
+/* The options without a value. Returns 1 if a is one of them. */
+static int flag(const char *a, opts_t *o)
+{
+    if (strcmp(a, "--adaptive") == 0) o->w.sim.plant.adaptive = true;
+    else if (strcmp(a, "--realtime") == 0) o->w.sim.realtime = true;
+    else if (strcmp(a, "--quiet") == 0) o->quiet = true;
+    else if (strcmp(a, "--events") == 0) o->events = true;
+    else if (strcmp(a, "--bench") == 0) o->bench = true;
+    else return 0;
+    return 1;
+}
+
+static int choice(const char *opt, const char *val, const char *a, const char *b, int *out)
+{
+    if (val != NULL && strcmp(val, a) == 0) *out = 0;
+    else if (val != NULL && strcmp(val, b) == 0) *out = 1;
+    else {
+        char want[64];
+        snprintf(want, sizeof want, "'%s' or '%s'", a, b);
+        return bad_arg(opt, val, want);
+    }
+    return 0;
+}
+
+/* One option with its value. Returns 0, 2 (bad), or 3 (unknown option). */
+static int option(const char *a, const char *val, opts_t *o)
+{
+    double v = 0.0;
+    int c = 0, rc = 0;
+    hal_sim_config_t *s = &o->w.sim;
+    if (strcmp(a, "--steps") == 0) {
+        if ((rc = whole(a, val, 0, 1e6, &v)) == 0) s->max_steps = (uint32_t)v;
+    } else if (strcmp(a, "--duration") == 0) {
+        if ((rc = num(a, val, 1e-3, 1e5, &v)) == 0) s->max_duration_s = v, o->duration_given = true;
+    } else if (strcmp(a, "--gait") == 0) {
+        if (val == NULL || val[0] == '\0') rc = bad_arg(a, val, "default, book or a gait file");
+        o->gait_name = val;
+    } else if (strcmp(a, "--controller") == 0) {
+        if ((rc = choice(a, val, "hzd", "ctc", &c)) == 0) o->w.fw.controller = c ? FW_CTL_CTC : FW_CTL_HZD;
+    } else if (strcmp(a, "--kp") == 0) {
+        if ((rc = num(a, val, 0, 10000, &v)) == 0) o->w.fw.kp_per_s2 = (q16_15_t)lround(ldexp(v, FX_F_Q16_15));
+    } else if (strcmp(a, "--kd") == 0) {
+        if ((rc = num(a, val, 0, 1000, &v)) == 0) o->w.fw.kd_per_s = (q16_15_t)lround(ldexp(v, FX_F_Q16_15));
+    } else if (strcmp(a, "--impact") == 0) {
+        if ((rc = choice(a, val, "contact", "theta", &c)) == 0)
+            s->plant.rule = c ? PLANT_RULE_THETA : PLANT_RULE_CONTACT, o->impact_given = true;
+    } else if (strcmp(a, "--theta1d") == 0) {
+        if ((rc = num(a, val, 0.01, 1.5, &v)) == 0) s->plant.theta1d_rad = v, o->theta1d_given = true;
+    } else if (strcmp(a, "--g") == 0) {
+        if ((rc = num(a, val, 0.1, 100, &v)) == 0) o->g_m_s2 = v;
+    } else if (strcmp(a, "--dt") == 0) {
+        if ((rc = num(a, val, 1e-7, 1e-2, &v)) == 0) s->plant.h_s = v;
+    } else if (strcmp(a, "--rtol") == 0) {
+        if ((rc = num(a, val, 1e-14, 1e-2, &v)) == 0) s->plant.rtol = v;
+    } else if (strcmp(a, "--atol") == 0) {
+        if ((rc = num(a, val, 1e-16, 1e-2, &v)) == 0) s->plant.atol = v;
+    } else if (strcmp(a, "--tick") == 0) {
+        if ((rc = whole(a, val, 100, 100000, &v)) == 0) o->w.tick_us = (uint32_t)v;
+    } else if (strcmp(a, "--log") == 0) {
+        if (val == NULL || val[0] == '\0') rc = bad_arg(a, val, "a file name");
+        o->log_path = val;
+    } else if (strcmp(a, "--noise") == 0) {
+        if ((rc = num(a, val, 0.0, 0.5, &v)) == 0) s->enc_noise_rad = s->imu_noise_rad = v;
+    } else if (strcmp(a, "--seed") == 0) {
+        if ((rc = whole(a, val, 0, 9007199254740992.0, &v)) == 0) s->seed = (uint64_t)v;
+    } else if (strcmp(a, "--inject") == 0) {
+        if (o->w.n_inj >= SIM_WALK_MAX_INJ) rc = bad_arg(a, val, "allowed: at most 8 injections");
+        else if (sim_inject_parse(val, &o->w.inj[o->w.n_inj]) != 0)
+            rc = bad_arg(a, val, "KIND@TICK with a tick >= 1 and KIND one of: imu-invalid imu-stale hip-a-invalid "
+                                 "hip-a-stale hip-b-invalid hip-b-stale contact-invalid contact-stale drive-a "
+                                 "drive-b deadline");
+        else o->w.n_inj++;
+    } else {
+        return 3;
+    }
+    return rc;
+}
+
 /* Parse argv into o; 0 ok, 1 help printed, 2 bad argument. */
 static int parse(int argc, char **argv, opts_t *o)
 {
-    double v = 0.0;
-    bool steps_given = false;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        int rc = 0;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             fputs(USAGE, stdout);
             return 1;
-        } else if (strcmp(a, "--adaptive") == 0) {
-            o->sim.plant.adaptive = true;
-            continue;
-        } else if (strcmp(a, "--realtime") == 0) {
-            o->sim.realtime = true;
-            continue;
-        } else if (strcmp(a, "--quiet") == 0) {
-            o->quiet = true;
-            continue;
-        } else if (strcmp(a, "--events") == 0) {
-            o->events = true;
-            continue;
-        } else if (strcmp(a, "--steps") == 0) {
-            if ((rc = whole(a, val, 0, 1e6, &v)) == 0) o->sim.max_steps = (uint32_t)v, steps_given = true;
-        } else if (strcmp(a, "--duration") == 0) {
-            if ((rc = num(a, val, 1e-3, 1e5, &v)) == 0) o->sim.max_duration_s = v;
-        } else if (strcmp(a, "--impact") == 0) {
-            if (val != NULL && strcmp(val, "contact") == 0) o->sim.plant.rule = PLANT_RULE_CONTACT;
-            else if (val != NULL && strcmp(val, "theta") == 0) o->sim.plant.rule = PLANT_RULE_THETA;
-            else rc = bad_arg(a, val, "'contact' or 'theta'");
-        } else if (strcmp(a, "--theta1d") == 0) {
-            if ((rc = num(a, val, 0.01, 1.5, &v)) == 0) o->sim.plant.theta1d_rad = v;
-        } else if (strcmp(a, "--dt") == 0) {
-            if ((rc = num(a, val, 1e-7, 1e-2, &v)) == 0) o->sim.plant.h_s = v;
-        } else if (strcmp(a, "--rtol") == 0) {
-            if ((rc = num(a, val, 1e-14, 1e-2, &v)) == 0) o->sim.plant.rtol = v;
-        } else if (strcmp(a, "--atol") == 0) {
-            if ((rc = num(a, val, 1e-16, 1e-2, &v)) == 0) o->sim.plant.atol = v;
-        } else if (strcmp(a, "--tick") == 0) {
-            if ((rc = whole(a, val, 100, 100000, &v)) == 0) o->tick_us = (uint32_t)v;
-        } else if (strcmp(a, "--log") == 0) {
-            if (val == NULL || val[0] == '\0') rc = bad_arg(a, val, "a file name");
-            o->log_path = val;
-        } else if (strcmp(a, "--noise") == 0) {
-            if ((rc = num(a, val, 0.0, 0.5, &v)) == 0) o->sim.enc_noise_rad = o->sim.imu_noise_rad = v;
-        } else if (strcmp(a, "--seed") == 0) {
-            if ((rc = whole(a, val, 0, 9007199254740992.0, &v)) == 0) o->sim.seed = (uint64_t)v;
-        } else {
+        }
+        if (flag(a, o)) continue;
+        int rc = option(a, val, o);
+        if (rc == 3) {
             fprintf(stderr, "biped-sim: unknown option '%s' (argument %d; try --help)\n", a, i);
             return 2;
         }
         if (rc != 0) return rc;
         i++; /* the option's value */
     }
-    if (steps_given && o->sim.max_steps == 0 && o->sim.max_duration_s <= 0.0) o->sim.max_duration_s = 60.0;
+    if (!o->duration_given)
+        o->w.sim.max_duration_s = o->w.sim.max_steps > 0 ? 10.0 + 5.0 * (double)o->w.sim.max_steps : 60.0;
     return 0;
 }
 
-/* ---- the controller slot: replace these two functions to plug a controller in ------ */
-
-static void controller_init(void) { (void)hal_drives_enable(true); }
-
-/* Passive: read the sensors (as a controller would) and command zero torque. */
-static void controller_tick(sim_ctl_cols_t *cols)
+/* Gait, impact rule defaults, gravity and the initial state. 0 or 2 (message printed). */
+static int setup(opts_t *o, sim_gait_t *gait)
 {
-    hal_sensors_t sens;
-    static const q9_22_t zero_nm[HAL_NLEGS] = {0, 0};
-    (void)hal_read_sensors(&sens);
-    (void)hal_write_torques(zero_nm);
-    sim_ctl_cols_clear(cols);
+    char err[300];
+    if (sim_gait_load(o->gait_name, gait, err, sizeof err) != 0) {
+        fprintf(stderr, "biped-sim: --gait: %s\n", err);
+        return 2;
+    }
+    o->w.gait = gait->fx;
+    plant_config_t *pc = &o->w.sim.plant;
+    if (gait->is_book && !o->impact_given) pc->rule = PLANT_RULE_THETA; /* the book gait is defined with it */
+    if (!o->theta1d_given) pc->theta1d_rad = gait->g.theta1_minus_rad;
+    if (o->g_m_s2 > 0.0) {
+        pc->model.g_m_s2 = o->g_m_s2;
+        o->w.fw_model = pc->model;
+        o->w.fw_model_set = true;
+    }
+    if (sim_init_state(gait, &pc->model, &o->w.sim.init, NULL, err, sizeof err) != 0) {
+        fprintf(stderr, "biped-sim: initial state: %s\n", err);
+        return 2;
+    }
+    return 0;
 }
 
-/* ---- logging ----------------------------------------------------------------------- */
-
-static void logger_row(sim_report_t *rep, const sim_ctl_cols_t *cols)
+static double wall_now_s(void)
 {
-    sim_tick_info_t ti;
-    memset(&ti, 0, sizeof ti);
-    ti.tick = hal_sim_tick();
-    ti.t_s = 1e-6 * (double)hal_time_now_us();
-    hal_sim_applied_torque(ti.tau_nm);
-    ti.faults_total = hal_sim_fault_count();
-    const hal_fault_t *f = ti.faults_total > 0 ? hal_sim_fault_get(ti.faults_total - 1) : NULL;
-    ti.last_fault_code = f != NULL ? f->code : 0;
-    sim_report_tick(rep, hal_sim_plant(), &ti, cols);
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void print_end(const opts_t *o, const sim_walk_t *w, double wall_s)
+{
+    fw_telemetry_t t;
+    fw_get_telemetry(&w->fw, &t);
+    double sim_s = 1e-6 * (double)hal_time_now_us();
+    if (!o->quiet)
+        printf("firmware: state %s, %u stance swaps, %u saturated ticks, last fault %s, %u HAL errors\n",
+               fw_state_name(t.state), (unsigned)t.stance_swaps, (unsigned)t.saturated_ticks,
+               fw_fault_name(t.last_fault_code), (unsigned)t.hal_errors);
+    if (o->bench)
+        printf("bench: %.3f simulated s in %.3f wall s: %.1f sim-s/wall-s (RK4 h = %g s%s, tick %u us); "
+               "fw_tick wall time mean %.2f us, max %.1f us over %llu calls\n",
+               sim_s, wall_s, wall_s > 0.0 ? sim_s / wall_s : 0.0, o->w.sim.plant.h_s,
+               o->w.sim.plant.adaptive ? ", adaptive" : "", (unsigned)o->w.tick_us,
+               w->ticks > 0 ? 1e6 * w->fw_wall_sum_s / (double)w->ticks : 0.0, 1e6 * w->fw_wall_max_s,
+               (unsigned long long)w->ticks);
+}
+
+/* Exit status and the messages for the way the run ended. */
+static int verdict(const opts_t *o, const sim_walk_t *w)
+{
+    fw_telemetry_t t;
+    fw_get_telemetry(&w->fw, &t);
+    const plant_t *p = hal_sim_plant();
+    int rc = 0;
+    if (!w->walk_cmd_ok) {
+        fprintf(stderr, "biped-sim: the firmware did not reach IDLE at tick 0 (state %s): FW_CMD_WALK refused\n",
+                fw_state_name(t.state));
+        rc = 1;
+    }
+    if (t.state == FW_STATE_FAULT) {
+        fprintf(stderr, "biped-sim: firmware fault %s (code %u) at t = %.3f s, step %u: drives disabled\n",
+                fw_fault_name(t.fault_code), (unsigned)t.fault_code, 1e-6 * (double)t.fault_time_us,
+                (unsigned)t.stance_swaps + 1u);
+        rc = 1;
+    }
+    hal_sim_stop_t why = hal_sim_stop_reason();
+    if (why == HAL_SIM_FELL) {
+        fprintf(stderr, "biped-sim: FALL during step %u: %s\n", (unsigned)plant_impact_count(p) + 1u,
+                plant_fall_message(p));
+        return 1;
+    }
+    if (why == HAL_SIM_STEPS_DONE || (why == HAL_SIM_DURATION_DONE && o->w.sim.max_steps == 0)) return rc;
+    fprintf(stderr, "biped-sim: %s: %u of %u steps walked\n", hal_sim_stop_text(), (unsigned)plant_impact_count(p),
+            (unsigned)o->w.sim.max_steps);
+    return 1;
+}
+
+static int run(opts_t *o)
+{
+    sim_walk_t *w = malloc(sizeof *w); /* large (fw_t + config); host only */
+    if (w == NULL) {
+        fprintf(stderr, "biped-sim: out of memory\n");
+        return 1;
+    }
+    char err[300];
+    sim_report_t rep;
+    if (sim_walk_start(w, &o->w, err, sizeof err) != 0) {
+        fprintf(stderr, "biped-sim: %s\n", err);
+        free(w);
+        return 2;
+    }
+    if (sim_report_open(&rep, o->log_path, o->quiet ? NULL : stdout, o->events, err, sizeof err) != 0) {
+        fprintf(stderr, "biped-sim: %s\n", err);
+        free(w);
+        return 2;
+    }
+    if (!o->quiet && o->w.sim.max_steps >= 200) {
+        rep.progress = stderr;
+        rep.progress_every = 100;
+        rep.steps_target = o->w.sim.max_steps;
+    }
+    sim_report_table_header(&rep);
+    double wall0 = wall_now_s();
+    sim_walk_log(w, &rep, true); /* tick 0 */
+    int t;
+    while ((t = sim_walk_tick(w)) == 0) sim_walk_log(w, &rep, true);
+    double wall_s = wall_now_s() - wall0;
+    sim_walk_log(w, &rep, true); /* the tick that ended the run (the firmware did not run on it) */
+    sim_report_summary(&rep, hal_sim_plant(), hal_sim_stop_text());
+    print_end(o, w, wall_s);
+    int rc = sim_report_close(&rep, err, sizeof err) != 0 ? (fprintf(stderr, "biped-sim: %s\n", err), 1) : 0;
+    if (t < 0) {
+        fprintf(stderr, "biped-sim: hal_wait_next_tick failed\n");
+        rc = 1;
+    }
+    int v = verdict(o, w);
+    free(w);
+    return rc != 0 ? rc : v;
 }
 
 int main(int argc, char **argv)
 {
     opts_t o;
     memset(&o, 0, sizeof o);
-    hal_sim_config_default(&o.sim);
-    o.sim.max_steps = 10;
-    o.sim.max_duration_s = 60.0;
-    o.tick_us = 1000;
+    sim_walk_cfg_default(&o.w);
+    o.w.sim.max_steps = 20;
+    o.gait_name = "default";
     int rc = parse(argc, argv, &o);
     if (rc != 0) return rc == 1 ? 0 : 2;
-    if (hal_sim_configure(&o.sim) != HAL_OK || hal_init(o.tick_us) != HAL_OK) {
-        fprintf(stderr, "biped-sim: %s\n", hal_sim_error_text());
-        return 2;
-    }
-    sim_report_t rep;
-    char err[300];
-    if (sim_report_open(&rep, o.log_path, o.quiet ? NULL : stdout, o.events, err, sizeof err) != 0) {
-        fprintf(stderr, "biped-sim: %s\n", err);
-        return 2;
-    }
-    sim_report_table_header(&rep);
-    controller_init();
-    sim_ctl_cols_t cols;
-    sim_ctl_cols_clear(&cols);
-    logger_row(&rep, &cols); /* tick 0: the initial state */
-    hal_err_t e;
-    while ((e = hal_wait_next_tick()) == HAL_OK || e == HAL_ERR_TIMEOUT) {
-        controller_tick(&cols);
-        logger_row(&rep, &cols);
-    }
-    sim_ctl_cols_clear(&cols);
-    logger_row(&rep, &cols); /* the tick that ended the run */
-    sim_report_summary(&rep, hal_sim_plant(), hal_sim_stop_text());
-    if (sim_report_close(&rep, err, sizeof err) != 0) {
-        fprintf(stderr, "biped-sim: %s\n", err);
-        return 1;
-    }
-    hal_sim_stop_t why = hal_sim_stop_reason();
-    if (why == HAL_SIM_FELL) {
-        fprintf(stderr, "biped-sim: the walker fell: %s\n", plant_fall_message(hal_sim_plant()));
-        return 1;
-    }
-    if (why == HAL_SIM_STEPS_DONE || (why == HAL_SIM_DURATION_DONE && o.sim.max_steps == 0)) return 0;
-    fprintf(stderr, "biped-sim: %s: %u of %u steps walked\n", hal_sim_stop_text(),
-            (unsigned)plant_impact_count(hal_sim_plant()), (unsigned)o.sim.max_steps);
-    return 1;
+    sim_gait_t gait;
+    if ((rc = setup(&o, &gait)) != 0) return rc;
+    return run(&o);
 }

@@ -12,6 +12,9 @@ void sim_ctl_cols_clear(sim_ctl_cols_t *c)
     c->y[0] = c->y[1] = c->dy[0] = c->dy[1] = (double)NAN;
     c->mode = -1;
     c->fault = -1;
+    c->stance = -1;
+    c->u[0] = c->u[1] = (double)NAN;
+    c->compute_us = -1;
 }
 
 int sim_report_open(sim_report_t *r, const char *csv_path, FILE *out, bool events, char *err, unsigned err_len)
@@ -28,7 +31,7 @@ int sim_report_open(sim_report_t *r, const char *csv_path, FILE *out, bool event
     }
     fputs("t_s,tick,stance_leg,step,th1_rad,th2_rad,th3_rad,dth1_rad_s,dth2_rad_s,dth3_rad_s,"
           "u1_nm,u2_nm,tau_a_nm,tau_b_nm,stance_x_m,foot_x_m,foot_z_m,hip_z_m,energy_j,"
-          "ctl_s,ctl_y1,ctl_y2,ctl_dy1,ctl_dy2,ctl_mode,ctl_fault\n",
+          "ctl_s,ctl_y1,ctl_y2,ctl_dy1,ctl_dy2,ctl_mode,ctl_fault,ctl_stance,ctl_u1_nm,ctl_u2_nm,ctl_compute_us\n",
           r->csv);
     return 0;
 }
@@ -77,7 +80,11 @@ static void csv_row(sim_report_t *r, const plant_t *p, const sim_tick_info_t *ti
     csv_num(f, ctl->dy[0]);
     csv_num(f, ctl->dy[1]);
     if (ctl->mode >= 0) fprintf(f, ",%d", ctl->mode); else fputc(',', f);
-    if (ctl->fault >= 0) fprintf(f, ",%lld\n", (long long)ctl->fault); else fputs(",\n", f);
+    if (ctl->fault >= 0) fprintf(f, ",%lld", (long long)ctl->fault); else fputc(',', f);
+    if (ctl->stance >= 0) fprintf(f, ",%c", ctl->stance == 0 ? 'A' : 'B'); else fputc(',', f);
+    csv_num(f, ctl->u[0]);
+    csv_num(f, ctl->u[1]);
+    if (ctl->compute_us >= 0) fprintf(f, ",%lld\n", (long long)ctl->compute_us); else fputs(",\n", f);
     r->rows++;
 }
 
@@ -122,6 +129,10 @@ void sim_report_tick(sim_report_t *r, const plant_t *p, const sim_tick_info_t *t
     for (; r->impacts_seen < plant_impact_count(p); r->impacts_seen++) {
         const plant_impact_t *im = plant_impact_get(p, r->impacts_seen);
         if (im != NULL) table_row(r, p, im, ti);
+        uint32_t k = r->impacts_seen + 1;
+        if (r->progress != NULL && r->progress_every > 0 && k % r->progress_every == 0 && im != NULL)
+            fprintf(r->progress, "biped-sim: step %u of %u at t = %.3f s\n", (unsigned)k, (unsigned)r->steps_target,
+                    im->t_s);
     }
     r->t_last_s = ti->t_s;
 }

@@ -16,8 +16,12 @@
  *   u1_nm, u2_nm (torque held over the tick, model labels for the stance leg at the END
  *   of the tick), tau_a_nm, tau_b_nm (per physical leg), stance_x_m (world), foot_x_m,
  *   foot_z_m (swing foot relative to the stance foot), hip_z_m, energy_j,
- *   then the controller's columns ctl_s, ctl_y1, ctl_y2, ctl_dy1, ctl_dy2, ctl_mode,
- *   ctl_fault (empty when the controller leaves them NaN / -1).
+ *   then the controller's columns ctl_s, ctl_y1, ctl_y2, ctl_dy1, ctl_dy2, ctl_mode
+ *   (firmware state 0 INIT 1 IDLE 2 WALK 3 FAULT), ctl_fault (latched FW_FAULT_* code),
+ *   ctl_stance (A|B: the stance leg the firmware believes), ctl_u1_nm, ctl_u2_nm (its
+ *   torques, model labels of ITS stance leg), ctl_compute_us (its measured compute time,
+ *   HAL time: 0 in the lockstep simulator); empty when the controller leaves them
+ *   NaN / -1 (the passive controller).
  * Table (stdout unless quiet): one row per impact, printed when it is seen.
  */
 
@@ -27,6 +31,9 @@ typedef struct {
     double y[2], dy[2]; /* outputs and rates */
     int mode;          /* controller mode/state, -1 = empty */
     int64_t fault;     /* latest fault code, -1 = empty */
+    int stance;        /* the controller's stance leg 0 = A, 1 = B, -1 = empty */
+    double u[2];       /* its torques u1, u2 (N m) */
+    int64_t compute_us; /* its compute time, -1 = empty */
 } sim_ctl_cols_t;
 
 /* What the caller knows about one tick that the plant does not. */
@@ -42,6 +49,8 @@ typedef struct {
     FILE *csv;
     FILE *out;              /* table and summary; NULL when quiet */
     bool events;            /* print every graze/scuff/penetration event */
+    FILE *progress;         /* a line every progress_every impacts (NULL: none) */
+    uint32_t progress_every, steps_target;
     uint32_t impacts_seen, events_seen, faults_at_step_start;
     uint64_t rows;
     double t_first_impact_s, x_first_impact_m;

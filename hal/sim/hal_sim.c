@@ -63,6 +63,9 @@ static const char *config_error(const hal_sim_config_t *c)
     if (!(c->enc_noise_rad >= 0.0 && c->enc_noise_rad < 1.0) || !(c->imu_noise_rad >= 0.0 && c->imu_noise_rad < 1.0) ||
         !(c->imu_rate_noise_rad_s >= 0.0 && c->imu_rate_noise_rad_s < 10.0))
         return "sensor noise must be >= 0 (angles < 1 rad, rate < 10 rad/s)";
+    if (c->contact_switch != HAL_SIM_CONTACT_AUTO && c->contact_switch != HAL_SIM_CONTACT_HEIGHT &&
+        c->contact_switch != HAL_SIM_CONTACT_IMPACT)
+        return "contact switch model must be AUTO, HEIGHT or IMPACT";
     if (!(c->drive_limit_nm >= 0.0 && c->drive_limit_nm < 500.0)) return "drive limit must be in [0, 500) N m";
     return NULL;
 }
@@ -159,6 +162,16 @@ static void set_channel(hal_channel_t *c, double angle_rad, double rate_rad_s)
     c->valid = true;
 }
 
+/* The swing-foot switch follows the height (HEIGHT, or AUTO with the contact rule), or never
+ * closes during the swing (IMPACT, or AUTO with the theta rule): then only the rule's impact,
+ * which makes that foot the stance foot, closes it. */
+static bool swing_switch_by_height(void)
+{
+    if (S.cfg.contact_switch == HAL_SIM_CONTACT_HEIGHT) return true;
+    if (S.cfg.contact_switch == HAL_SIM_CONTACT_IMPACT) return false;
+    return S.cfg.plant.rule == PLANT_RULE_CONTACT;
+}
+
 /* Take the snapshot of tick S.tick; dt_us is the time since the previous one. */
 static void sample(uint64_t dt_us)
 {
@@ -191,7 +204,7 @@ static void sample(uint64_t dt_us)
         double xz[2];
         plant_swing_foot(&S.plant, xz);
         S.snap.foot_contact[st] = true;
-        S.snap.foot_contact[1 - st] = xz[1] <= S.cfg.contact_threshold_m;
+        S.snap.foot_contact[1 - st] = swing_switch_by_height() && xz[1] <= S.cfg.contact_threshold_m;
         S.snap.contact_valid = true;
     } else if (m == HAL_SIM_SENSOR_INVALID) {
         S.snap.contact_valid = false;

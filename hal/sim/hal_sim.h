@@ -43,12 +43,22 @@ typedef enum {
     HAL_SIM_FELL           /* the plant reported a fall (plant_fall_message) */
 } hal_sim_stop_t;
 
+/* How the swing foot's contact switch is simulated (the stance foot's always reads true). */
+typedef enum {
+    HAL_SIM_CONTACT_AUTO = 0,   /* follow the impact rule: HEIGHT for contact, IMPACT for theta */
+    HAL_SIM_CONTACT_HEIGHT = 1, /* closed while the swing foot is <= contact_threshold_m high */
+    HAL_SIM_CONTACT_IMPACT = 2  /* never closed during the swing: it closes when the rule's impact
+                                   makes that foot the stance foot (theta rule: the foot may pass
+                                   below the ground before theta1d without touching anything) */
+} hal_sim_contact_t;
+
 typedef struct {
     plant_config_t plant;        /* model parameters, impact rule, integrator, fall limits */
     plant_state_t init;          /* initial state (t_s is ignored: the run starts at 0) */
     uint32_t max_steps;          /* stop after this many impacts (0 = no limit) */
     double max_duration_s;       /* stop when simulated time reaches this (0 = no limit) */
-    double contact_threshold_m;  /* swing-foot switch closes at height <= this (1e-3 m) */
+    hal_sim_contact_t contact_switch; /* swing-foot switch model (AUTO) */
+    double contact_threshold_m;  /* HEIGHT: swing-foot switch closes at height <= this (1e-3 m) */
     double enc_noise_rad;        /* Gaussian noise (std) on each hip angle (0) */
     double imu_noise_rad;        /* Gaussian noise on the pitch angle (0) */
     double imu_rate_noise_rad_s; /* Gaussian noise on the pitch rate (0) */
@@ -64,7 +74,7 @@ typedef struct {
 
 /* Defaults: plant_config_default, init = the impact map applied to the book gait's
  * pre-impact state (so the run starts just after a landing), leg A in stance at x = 0,
- * no step or time limit, 1 mm contact threshold, no noise, seed 1, no clamp. */
+ * no step or time limit, contact switch AUTO with a 1 mm threshold, no noise, seed 1, no clamp. */
 void hal_sim_config_default(hal_sim_config_t *c);
 
 /* Check and store c; clears injected faults. HAL_ERR_ARG (text: hal_sim_error_text) on a

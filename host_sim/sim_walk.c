@@ -1,0 +1,175 @@
+/* sim_walk.c - the closed loop of biped-sim: the fixed-point firmware (fw_tick) on the lockstep sim HAL, start-up, injection */
+/* SPDX-License-Identifier: MIT */
+#include "sim_walk.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "gaits.h"
+#include "model_fx.h"
+
+const char SIM_INJECT_KINDS[] = "imu-invalid imu-stale hip-a-invalid hip-a-stale hip-b-invalid hip-b-stale "
+                                "contact-invalid contact-stale drive-a drive-b deadline";
+
+void sim_walk_cfg_default(sim_walk_cfg_t *c)
+{
+    memset(c, 0, sizeof *c);
+    hal_sim_config_default(&c->sim);
+    c->tick_us = 1000u;
+    c->fw = fw_config_default();
+    c->gait = GAIT_DEFAULT;
+    c->fw_model = c->sim.plant.model;
+}
+
+typedef struct {
+    const char *name;
+    sim_inj_kind_t kind;
+    hal_sim_channel_t ch;
+    hal_sim_sensor_fault_t mode;
+    int leg;
+} inj_name_t;
+
+static const inj_name_t INJ_NAMES[] = {
+    {"imu-invalid", SIM_INJ_SENSOR, HAL_SIM_CH_IMU, HAL_SIM_SENSOR_INVALID, 0},
+    {"imu-stale", SIM_INJ_SENSOR, HAL_SIM_CH_IMU, HAL_SIM_SENSOR_STALE, 0},
+    {"hip-a-invalid", SIM_INJ_SENSOR, HAL_SIM_CH_HIP_A, HAL_SIM_SENSOR_INVALID, 0},
+    {"hip-a-stale", SIM_INJ_SENSOR, HAL_SIM_CH_HIP_A, HAL_SIM_SENSOR_STALE, 0},
+    {"hip-b-invalid", SIM_INJ_SENSOR, HAL_SIM_CH_HIP_B, HAL_SIM_SENSOR_INVALID, 0},
+    {"hip-b-stale", SIM_INJ_SENSOR, HAL_SIM_CH_HIP_B, HAL_SIM_SENSOR_STALE, 0},
+    {"contact-invalid", SIM_INJ_SENSOR, HAL_SIM_CH_CONTACT, HAL_SIM_SENSOR_INVALID, 0},
+    {"contact-stale", SIM_INJ_SENSOR, HAL_SIM_CH_CONTACT, HAL_SIM_SENSOR_STALE, 0},
+    {"drive-a", SIM_INJ_DRIVE, HAL_SIM_CH_HIP_A, HAL_SIM_SENSOR_OK, HAL_LEG_A},
+    {"drive-b", SIM_INJ_DRIVE, HAL_SIM_CH_HIP_A, HAL_SIM_SENSOR_OK, HAL_LEG_B},
+    {"deadline", SIM_INJ_DEADLINE, HAL_SIM_CH_HIP_A, HAL_SIM_SENSOR_OK, 0},
+};
+
+int sim_inject_parse(const char *text, sim_inject_t *out)
+{
+    if (text == NULL) return -1;
+    const char *at = strchr(text, '@');
+    if (at == NULL || at[1] == '\0') return -1;
+    size_t n = (size_t)(at - text);
+    for (size_t i = 0; i < sizeof INJ_NAMES / sizeof INJ_NAMES[0]; i++) {
+        const inj_name_t *k = &INJ_NAMES[i];
+        if (strlen(k->name) != n || strncmp(k->name, text, n) != 0) continue;
+        unsigned long long t = 0;
+        const char *p = at + 1;
+        for (int d = 0; *p != '\0'; p++, d++) {
+            if (*p < '0' || *p > '9' || d >= 12) return -1;
+            t = t * 10u + (unsigned long long)(*p - '0');
+        }
+        if (t == 0) return -1; /* tick 0 is the start-up */
+        out->kind = k->kind, out->ch = k->ch, out->mode = k->mode, out->leg = k->leg, out->tick = t;
+        return 0;
+    }
+    return -1;
+}
+
+static int inject(const sim_inject_t *in)
+{
+    hal_err_t e = HAL_ERR_ARG;
+    switch (in->kind) {
+    case SIM_INJ_SENSOR: e = hal_sim_inject_sensor(in->ch, in->mode, in->tick); break;
+    case SIM_INJ_DRIVE: e = hal_sim_inject_drive_fault(in->leg, SIM_INJ_DRIVE_CODE, in->tick); break;
+    case SIM_INJ_DEADLINE: e = hal_sim_inject_missed_deadline(in->tick, 2u); break;
+    }
+    return e == HAL_OK ? 0 : -1;
+}
+
+static double wall_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void timed_tick(sim_walk_t *w)
+{
+    double t0 = wall_s();
+    (void)fw_tick(&w->fw);
+    double dt = wall_s() - t0;
+    w->fw_wall_sum_s += dt;
+    if (dt > w->fw_wall_max_s) w->fw_wall_max_s = dt;
+    w->ticks++;
+}
+
+int sim_walk_start(sim_walk_t *w, const sim_walk_cfg_t *cfg, char *err, size_t errlen)
+{
+    memset(w, 0, sizeof *w);
+    w->cfg = *cfg;
+    w->cfg.fw.tick_us = cfg->tick_us;
+    if (hal_sim_configure(&w->cfg.sim) != HAL_OK) {
+        snprintf(err, errlen, "%s", hal_sim_error_text());
+        return -1;
+    }
+    for (unsigned i = 0; i < cfg->n_inj && i < SIM_WALK_MAX_INJ; i++) {
+        if (inject(&cfg->inj[i]) != 0) {
+            snprintf(err, errlen, "fault injection %u refused by hal_sim", i + 1);
+            return -1;
+        }
+    }
+    if (hal_init(cfg->tick_us) != HAL_OK) {
+        snprintf(err, errlen, "%s", hal_sim_error_text());
+        return -1;
+    }
+    fw_err_t fe = fw_init(&w->fw, &w->cfg.fw, &w->cfg.gait);
+    if (fe != FW_OK) {
+        snprintf(err, errlen, "fw_init: %s", fw_strerror(fe));
+        return -1;
+    }
+    if (cfg->fw_model_set && model_fx_params_from(&cfg->fw_model, &w->fw.model) != MODEL_FX_OK) {
+        snprintf(err, errlen, "the model parameters cannot be represented in the firmware's formats");
+        return -1;
+    }
+    timed_tick(w); /* tick 0: INIT -> IDLE */
+    w->walk_cmd_ok = fw_command(&w->fw, FW_CMD_WALK) == FW_OK;
+    if (w->walk_cmd_ok) timed_tick(w); /* tick 0 again, now WALK: torque from t = 0 */
+    return 0;
+}
+
+int sim_walk_tick(sim_walk_t *w)
+{
+    hal_err_t e = hal_wait_next_tick();
+    if (e == HAL_ERR_TIMEOUT) fw_notify_missed_tick(&w->fw);
+    else if (e != HAL_OK) {
+        (void)hal_drives_enable(false);
+        w->fw.drives_on = false;
+        return e == HAL_ERR_STOP ? 1 : -1;
+    }
+    timed_tick(w);
+    return 0;
+}
+
+void sim_walk_cols(const sim_walk_t *w, sim_ctl_cols_t *c)
+{
+    fw_telemetry_t t;
+    fw_get_telemetry(&w->fw, &t);
+    c->s = ldexp((double)t.s, -FX_F_Q1_30);
+    for (int k = 0; k < 2; k++) {
+        c->y[k] = ldexp((double)t.y_rad[k], -FX_F_Q2_29);
+        c->dy[k] = ldexp((double)t.dy_rad_s[k], -FX_F_Q5_26);
+        c->u[k] = ldexp((double)t.u_nm[k], -FX_F_Q9_22);
+    }
+    c->mode = (int)t.state;
+    c->fault = (int64_t)t.fault_code;
+    c->stance = (int)t.stance_leg;
+    c->compute_us = (int64_t)t.last_compute_us;
+}
+
+void sim_walk_log(const sim_walk_t *w, sim_report_t *rep, bool with_ctl)
+{
+    sim_tick_info_t ti;
+    memset(&ti, 0, sizeof ti);
+    ti.tick = hal_sim_tick();
+    ti.t_s = 1e-6 * (double)hal_time_now_us();
+    hal_sim_applied_torque(ti.tau_nm);
+    ti.faults_total = hal_sim_fault_count();
+    const hal_fault_t *f = ti.faults_total > 0 ? hal_sim_fault_get(ti.faults_total - 1) : NULL;
+    ti.last_fault_code = f != NULL ? f->code : 0;
+    sim_ctl_cols_t cols;
+    sim_ctl_cols_clear(&cols);
+    if (with_ctl) sim_walk_cols(w, &cols);
+    sim_report_tick(rep, hal_sim_plant(), &ti, &cols);
+}
