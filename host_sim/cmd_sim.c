@@ -32,6 +32,10 @@ static const char USAGE[] =
     "  --dt H            RK4 step in s (default 1e-4)\n"
     "  --adaptive        Dormand-Prince 5(4) instead of RK4 (--rtol, --atol; default 1e-10, 1e-12)\n"
     "  --tick US         control period in us (default 1000)\n"
+    "  --debounce N      firmware contact debounce in ticks (default 2, fw_config_default)\n"
+    "  --perturb F       scale the initial pre-impact velocity by (1 + F), F in [-0.5, 0.5]\n"
+    "  --orbit-from K    the orbit line's max step-to-step change counts from step K (default 101,\n"
+    "                    or N/2 + 1 when N < 200)\n"
     "  --inject K@TICK   inject a fault at a tick (repeatable, up to 8). K: imu-invalid imu-stale\n"
     "                    hip-a-invalid hip-a-stale hip-b-invalid hip-b-stale contact-invalid\n"
     "                    contact-stale drive-a drive-b deadline (2 ticks missed)\n"
@@ -61,7 +65,8 @@ typedef struct {
     sim_walk_cfg_t w;
     const char *gait_name, *log_path;
     bool quiet, events, bench, impact_given, theta1d_given, duration_given;
-    double g_m_s2;
+    double g_m_s2, perturb;
+    uint32_t orbit_from;
 } opts_t;
 
 static int bad_arg(const char *opt, const char *val, const char *want)
@@ -148,6 +153,12 @@ static int option(const char *a, const char *val, opts_t *o)
         if ((rc = num(a, val, 1e-16, 1e-2, &v)) == 0) s->plant.atol = v;
     } else if (strcmp(a, "--tick") == 0) {
         if ((rc = whole(a, val, 100, 100000, &v)) == 0) o->w.tick_us = (uint32_t)v;
+    } else if (strcmp(a, "--debounce") == 0) {
+        if ((rc = whole(a, val, 1, 100, &v)) == 0) o->w.fw.contact_debounce_ticks = (uint32_t)v;
+    } else if (strcmp(a, "--perturb") == 0) {
+        if ((rc = num(a, val, -0.5, 0.5, &v)) == 0) o->perturb = v;
+    } else if (strcmp(a, "--orbit-from") == 0) {
+        if ((rc = whole(a, val, 2, 1e6, &v)) == 0) o->orbit_from = (uint32_t)v;
     } else if (strcmp(a, "--log") == 0) {
         if (val == NULL || val[0] == '\0') rc = bad_arg(a, val, "a file name");
         o->log_path = val;
@@ -208,7 +219,7 @@ static int setup(opts_t *o, sim_gait_t *gait)
         o->w.fw_model = pc->model;
         o->w.fw_model_set = true;
     }
-    if (sim_init_state(gait, &pc->model, &o->w.sim.init, NULL, err, sizeof err) != 0) {
+    if (sim_init_state_scaled(gait, &pc->model, 1.0 + o->perturb, &o->w.sim.init, err, sizeof err) != 0) {
         fprintf(stderr, "biped-sim: initial state: %s\n", err);
         return 2;
     }
@@ -294,6 +305,8 @@ static int run(opts_t *o)
         rep.progress_every = 100;
         rep.steps_target = o->w.sim.max_steps;
     }
+    uint32_t n = o->w.sim.max_steps;
+    rep.orbit_from_step = o->orbit_from > 0 ? o->orbit_from : (n >= 200 || n == 0) ? 101u : n / 2u + 1u;
     sim_report_table_header(&rep);
     double wall0 = wall_now_s();
     sim_walk_log(w, &rep, true); /* tick 0 */
@@ -302,6 +315,7 @@ static int run(opts_t *o)
     double wall_s = wall_now_s() - wall0;
     sim_walk_log(w, &rep, true); /* the tick that ended the run (the firmware did not run on it) */
     sim_report_summary(&rep, hal_sim_plant(), hal_sim_stop_text());
+    sim_report_orbit(&rep);
     print_end(o, w, wall_s);
     int rc = sim_report_close(&rep, err, sizeof err) != 0 ? (fprintf(stderr, "biped-sim: %s\n", err), 1) : 0;
     if (t < 0) {

@@ -95,11 +95,12 @@ int sim_init_pre_impact(const sim_gait_t *gait, const model_params_t *p, double 
     return 0;
 }
 
-int sim_init_state(const sim_gait_t *gait, const model_params_t *p, plant_state_t *out, double *dth1_minus_rad_s,
-                   char *err, size_t errlen)
+static int init_state(const sim_gait_t *gait, const model_params_t *p, double vel_scale, plant_state_t *out,
+                      double *dth1_minus_rad_s, char *err, size_t errlen)
 {
     double q[3], dq[3], imp[2];
     if (sim_init_pre_impact(gait, p, q, dq, err, errlen) != 0) return -1;
+    for (int i = 0; i < 3; i++) dq[i] *= vel_scale;
     memset(out, 0, sizeof *out);
     if (model_impact(p, q, dq, out->q_rad, out->dq_rad_s, imp) != MODEL_OK) {
         snprintf(err, errlen, "gait '%s': the impact map failed at its pre-impact state", gait->label);
@@ -110,4 +111,16 @@ int sim_init_state(const sim_gait_t *gait, const model_params_t *p, plant_state_
     out->t_s = 0.0;
     if (dth1_minus_rad_s != NULL) *dth1_minus_rad_s = dq[0];
     return 0;
+}
+
+int sim_init_state(const sim_gait_t *gait, const model_params_t *p, plant_state_t *out, double *dth1_minus_rad_s,
+                   char *err, size_t errlen)
+{
+    return init_state(gait, p, 1.0, out, dth1_minus_rad_s, err, errlen);
+}
+
+int sim_init_state_scaled(const sim_gait_t *gait, const model_params_t *p, double vel_scale, plant_state_t *out,
+                          char *err, size_t errlen)
+{
+    return init_state(gait, p, vel_scale, out, NULL, err, errlen);
 }

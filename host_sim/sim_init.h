@@ -48,6 +48,11 @@ void sim_gait_from_fx(const gait_fx_t *fx, gait_t *out);
 int sim_init_state(const sim_gait_t *gait, const model_params_t *p, plant_state_t *out, double *dth1_minus_rad_s,
                    char *err, size_t errlen);
 
+/* The same with the pre-impact velocity dq- scaled by vel_scale (a perturbation of the
+ * orbit, e.g. 1.2 or 0.8) before the impact map. */
+int sim_init_state_scaled(const sim_gait_t *gait, const model_params_t *p, double vel_scale, plant_state_t *out,
+                          char *err, size_t errlen);
+
 /* The pre-impact state of the above (before the impact map). Same returns. */
 int sim_init_pre_impact(const sim_gait_t *gait, const model_params_t *p, double q_rad[3], double dq_rad_s[3],
                         char *err, size_t errlen);

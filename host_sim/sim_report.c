@@ -111,6 +111,35 @@ static void table_row(sim_report_t *r, const plant_t *p, const plant_impact_t *i
     }
 }
 
+static void orbit_note(sim_report_t *r, const plant_impact_t *im)
+{
+    double d = im->dq_minus_rad_s[0];
+    if (im->step >= 2 && im->step >= r->orbit_from_step && fabs(d - r->prev_dth1_minus) > r->orbit_max_change)
+        r->orbit_max_change = fabs(d - r->prev_dth1_minus);
+    r->prev_dth1_minus = d;
+    unsigned k = (unsigned)(im->step % SIM_REPORT_LAST);
+    r->last_dth1[k] = d;
+    r->last_period_s[k] = im->period_s;
+    r->last_len_m[k] = im->step_length_m;
+}
+
+void sim_report_orbit(const sim_report_t *r)
+{
+    uint32_t n = r->impacts_seen;
+    if (r->out == NULL || n < 2) return;
+    unsigned m = n - 1 < SIM_REPORT_LAST ? (unsigned)(n - 1) : SIM_REPORT_LAST; /* skip step 1 (from the start) */
+    double sd = 0.0, sp = 0.0, sl = 0.0;
+    for (unsigned i = 0; i < m; i++) {
+        unsigned k = (unsigned)((n - i) % SIM_REPORT_LAST);
+        sd += r->last_dth1[k], sp += r->last_period_s[k], sl += r->last_len_m[k];
+    }
+    fprintf(r->out, "orbit: last %u steps: mean dth1- %.6f rad/s, period %.6f s, speed %.6f m/s; "
+            "last dth1- %.9f rad/s\n", m, sd / m, sp / m, sl / sp, r->prev_dth1_minus);
+    if (n >= 2 && n >= r->orbit_from_step)
+        fprintf(r->out, "orbit: max step-to-step |change of dth1-| over steps %u..%u: %.3e rad/s\n",
+                (unsigned)(r->orbit_from_step > 2 ? r->orbit_from_step : 2), (unsigned)n, r->orbit_max_change);
+}
+
 static void print_events(sim_report_t *r, const plant_t *p)
 {
     for (; r->events_seen < plant_event_count(p); r->events_seen++) {
@@ -129,6 +158,7 @@ void sim_report_tick(sim_report_t *r, const plant_t *p, const sim_tick_info_t *t
     for (; r->impacts_seen < plant_impact_count(p); r->impacts_seen++) {
         const plant_impact_t *im = plant_impact_get(p, r->impacts_seen);
         if (im != NULL) table_row(r, p, im, ti);
+        if (im != NULL) orbit_note(r, im);
         uint32_t k = r->impacts_seen + 1;
         if (r->progress != NULL && r->progress_every > 0 && k % r->progress_every == 0 && im != NULL)
             fprintf(r->progress, "biped-sim: step %u of %u at t = %.3f s\n", (unsigned)k, (unsigned)r->steps_target,

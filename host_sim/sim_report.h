@@ -51,6 +51,12 @@ typedef struct {
     bool events;            /* print every graze/scuff/penetration event */
     FILE *progress;         /* a line every progress_every impacts (NULL: none) */
     uint32_t progress_every, steps_target;
+    /* orbit figures (sim_report_orbit): from step orbit_from_step on, the largest
+     * |dtheta1-(k) - dtheta1-(k-1)|; the last SIM_REPORT_LAST impacts' dtheta1-, period, speed */
+    uint32_t orbit_from_step;
+    double orbit_max_change, prev_dth1_minus;
+#define SIM_REPORT_LAST 10
+    double last_dth1[SIM_REPORT_LAST], last_period_s[SIM_REPORT_LAST], last_len_m[SIM_REPORT_LAST];
     uint32_t impacts_seen, events_seen, faults_at_step_start;
     uint64_t rows;
     double t_first_impact_s, x_first_impact_m;
@@ -71,6 +77,9 @@ void sim_report_tick(sim_report_t *r, const plant_t *p, const sim_tick_info_t *t
 
 /* The run summary (steps, distance, speed, penetration, grazes, cost, why it ended). */
 void sim_report_summary(const sim_report_t *r, const plant_t *p, const char *stop_text);
+
+/* The orbit line: "orbit: ..." (nothing when quiet or fewer than 2 steps). */
+void sim_report_orbit(const sim_report_t *r);
 
 /* Close the CSV; returns 0 or -1 (write error, message in err). */
 int sim_report_close(sim_report_t *r, char *err, unsigned err_len);

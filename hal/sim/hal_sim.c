@@ -52,7 +52,7 @@ void hal_sim_config_default(hal_sim_config_t *c)
         memset(c->init.dq_rad_s, 0, sizeof c->init.dq_rad_s);
     }
     c->init.stance_leg = HAL_LEG_A;
-    c->contact_threshold_m = 1e-3;
+    c->contact_threshold_m = 0.0; /* closes on touching the ground (docs/simulator.md) */
     c->seed = 1;
 }
 

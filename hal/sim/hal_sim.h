@@ -58,7 +58,7 @@ typedef struct {
     uint32_t max_steps;          /* stop after this many impacts (0 = no limit) */
     double max_duration_s;       /* stop when simulated time reaches this (0 = no limit) */
     hal_sim_contact_t contact_switch; /* swing-foot switch model (AUTO) */
-    double contact_threshold_m;  /* HEIGHT: swing-foot switch closes at height <= this (1e-3 m) */
+    double contact_threshold_m;  /* HEIGHT: swing-foot switch closes at height <= this (0 m) */
     double enc_noise_rad;        /* Gaussian noise (std) on each hip angle (0) */
     double imu_noise_rad;        /* Gaussian noise on the pitch angle (0) */
     double imu_rate_noise_rad_s; /* Gaussian noise on the pitch rate (0) */
@@ -74,7 +74,7 @@ typedef struct {
 
 /* Defaults: plant_config_default, init = the impact map applied to the book gait's
  * pre-impact state (so the run starts just after a landing), leg A in stance at x = 0,
- * no step or time limit, contact switch AUTO with a 1 mm threshold, no noise, seed 1, no clamp. */
+ * no step or time limit, contact switch AUTO with a 0 m threshold, no noise, seed 1, no clamp. */
 void hal_sim_config_default(hal_sim_config_t *c);
 
 /* Check and store c; clears injected faults. HAL_ERR_ARG (text: hal_sim_error_text) on a

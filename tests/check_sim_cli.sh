@@ -1,0 +1,35 @@
+#!/bin/sh
+# check_sim_cli.sh - biped-sim's command line: --help, every bad argument exits 2 naming the option, unreadable gait files name the file
+set -u
+BIN=${BUILD:-build}/host/biped-sim
+[ -x "$BIN" ] || { echo "no $BIN"; exit 77; }
+T=$(mktemp -d) || exit 1
+trap 'rm -rf "$T"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+"$BIN" --help > "$T/help" || fail "--help exit $?"
+for w in --steps --gait --controller --kp --kd --impact --inject --log --bench ctl_stance ctl_u1_nm ctl_compute_us "Exit:"; do
+    grep -q -- "$w" "$T/help" || fail "--help does not mention $w"
+done
+# option, value, text the message must contain
+check() {
+    "$BIN" "$@" > "$T/out" 2> "$T/err"; rc=$?
+    [ $rc -eq 2 ] || { cat "$T/err"; fail "'$*': exit $rc, want 2"; }
+}
+check --steps abc;          grep -q -- "--steps: 'abc' is not" "$T/err" || fail "--steps abc"
+check --steps 1.5;          grep -q -- "--steps: '1.5' is not a whole number" "$T/err" || fail "--steps 1.5"
+check --duration -1;        grep -q -- "--duration: '-1'" "$T/err" || fail "--duration"
+check --controller pid;     grep -q -- "--controller: 'pid' is not 'hzd' or 'ctc'" "$T/err" || fail "--controller"
+check --impact sideways;    grep -q -- "--impact: 'sideways' is not 'contact' or 'theta'" "$T/err" || fail "--impact"
+check --kp -5;              grep -q -- "--kp: '-5'" "$T/err" || fail "--kp"
+check --kd 1e9;             grep -q -- "--kd: '1e9'" "$T/err" || fail "--kd"
+check --tick 5;             grep -q -- "--tick: '5'" "$T/err" || fail "--tick"
+check --inject bogus@10;    grep -q -- "--inject: 'bogus@10'" "$T/err" || fail "--inject kind"
+check --inject imu-stale@0; grep -q -- "--inject: 'imu-stale@0'" "$T/err" || fail "--inject tick 0"
+check --inject imu-stale;   grep -q -- "--inject: 'imu-stale'" "$T/err" || fail "--inject no tick"
+check --log;                grep -q -- "--log: '(missing)'" "$T/err" || fail "--log missing"
+check --frobnicate;         grep -q -- "unknown option '--frobnicate' (argument 1" "$T/err" || fail "unknown option"
+check --gait "$T/none.gait"; grep -q -- "--gait: .*none.gait" "$T/err" || fail "missing gait file"
+printf 'degree 5\ntheta1_plus -0.3\ntheta1_minus 0.3\nalpha_torso 1 2\n' > "$T/bad.gait"
+check --gait "$T/bad.gait"; grep -q -- "bad.gait:4" "$T/err" || { cat "$T/err"; fail "bad gait file: no line number"; }
+check --log /nonexistent-dir/x.csv --steps 1; grep -q "/nonexistent-dir/x.csv" "$T/err" || fail "unwritable log"
+echo "ok"
