@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "model_fx.h"
+#include "pil_fw.h"
 #include "../tests/mcu/pil_vectors.h"
 
 /*
@@ -25,13 +26,18 @@
 static void usage(FILE *f)
 {
     fprintf(f, "usage: biped-pilgen qddot [-n N] [--seed S] [--corrupt K] -o FILE.c\n"
+               "       biped-pilgen fw [-n TICKS] [--corrupt K] -o FILE.c\n"
                "  qddot      vectors for model_fx_qddot: random states and torques in the gait's range,\n"
                "             plus edge cases (zero, rate and torque extremes, angles at +-pi)\n"
-               "  -n N       number of random vectors (1..%u, default %u)\n"
+               "  fw         a walk in the host simulator (hal/sim, contact mode) with the firmware in the\n"
+               "             loop (GAIT_DEFAULT, FW_CMD_WALK at the first IDLE tick): per tick the sensors\n"
+               "             and now_us fw_step read and the torques the host build produced, then the\n"
+               "             final telemetry; the run stops early if the simulator ends it\n"
+               "  -n N       qddot: random vectors (1..%u, default %u); fw: ticks (1..%u, default %u)\n"
                "  --seed S   PRNG seed (default 1)\n"
-               "  --corrupt K  flip one bit of vector K's expected output (negative test)\n"
+               "  --corrupt K  flip one bit of vector (tick) K's expected output (negative test)\n"
                "  -o FILE    output C file ('-' for stdout)\n",
-            PILGEN_MAX_N, PILGEN_DEFAULT_N);
+            PILGEN_MAX_N, PILGEN_DEFAULT_N, PIL_FW_MAX_TICKS, PIL_FW_DEFAULT_TICKS);
 }
 
 /* xorshift64*: deterministic, the same on every host */
@@ -130,7 +136,7 @@ static int write_qddot(FILE *f, uint32_t n, uint32_t seed, long corrupt)
 int main(int argc, char **argv)
 {
     const char *mode = NULL, *out = NULL;
-    uint32_t n = PILGEN_DEFAULT_N, seed = 1u, corrupt_u = 0u;
+    uint32_t n = 0u, seed = 1u, corrupt_u = 0u;
     long corrupt = -1;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -139,13 +145,15 @@ int main(int argc, char **argv)
             usage(stdout);
             return 0;
         } else if (strcmp(a, "-n") == 0 && has_val) {
-            if (parse_u32(argv[++i], "-n", PILGEN_MAX_N, &n) != 0 || n == 0u)
+            if (parse_u32(argv[++i], "-n", PIL_FW_MAX_TICKS, &n) != 0 || n == 0u) {
+                fprintf(stderr, "biped-pilgen: -n must be at least 1\n");
                 return 2;
+            }
         } else if (strcmp(a, "--seed") == 0 && has_val) {
             if (parse_u32(argv[++i], "--seed", UINT32_MAX, &seed) != 0)
                 return 2;
         } else if (strcmp(a, "--corrupt") == 0 && has_val) {
-            if (parse_u32(argv[++i], "--corrupt", PILGEN_MAX_N, &corrupt_u) != 0)
+            if (parse_u32(argv[++i], "--corrupt", PIL_FW_MAX_TICKS, &corrupt_u) != 0)
                 return 2;
             corrupt = (long)corrupt_u;
         } else if (strcmp(a, "-o") == 0 && has_val) {
@@ -161,11 +169,18 @@ int main(int argc, char **argv)
         usage(stderr);
         return 2;
     }
-    if (strcmp(mode, "qddot") != 0) {
-        fprintf(stderr, "biped-pilgen: unknown mode '%s' (qddot)\n", mode);
+    const int fw = strcmp(mode, "fw") == 0;
+    if (!fw && strcmp(mode, "qddot") != 0) {
+        fprintf(stderr, "biped-pilgen: unknown mode '%s' (qddot or fw)\n", mode);
         return 2;
     }
-    if (corrupt >= (long)n + 5) {
+    if (n == 0u)
+        n = fw ? PIL_FW_DEFAULT_TICKS : PILGEN_DEFAULT_N;
+    if (!fw && n > PILGEN_MAX_N) {
+        fprintf(stderr, "biped-pilgen: qddot: -n %" PRIu32 " is more than %u\n", n, PILGEN_MAX_N);
+        return 2;
+    }
+    if (!fw && corrupt >= (long)n + 5) {
         fprintf(stderr, "biped-pilgen: --corrupt %ld is past the last vector (%" PRIu32 ")\n", corrupt, n + 4u);
         return 2;
     }
@@ -174,7 +189,11 @@ int main(int argc, char **argv)
         fprintf(stderr, "biped-pilgen: cannot write '%s': %s\n", out, strerror(errno));
         return 1;
     }
-    int rc = write_qddot(f, n, seed, corrupt);
+    static pil_fw_opts_t fo;
+    fo.ticks = n;
+    fo.corrupt = corrupt;
+    hal_sim_config_default(&fo.sim); /* contact mode, the book gait's post-impact state, leg A */
+    int rc = fw ? pil_fw_write(f, &fo) : write_qddot(f, n, seed, corrupt);
     if (f != stdout && fclose(f) != 0) {
         fprintf(stderr, "biped-pilgen: writing '%s' failed: %s\n", out, strerror(errno));
         rc = 1;

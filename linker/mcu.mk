@@ -34,12 +34,12 @@ MCU_TWIN_DEFS_m3  := -DREF_CTL_NO_FINITE_TIME
 
 HAVE_MODEL_FX := $(wildcard model/model_fx.c)
 HAVE_REF_CTL  := $(wildcard host_sim/ref_ctl.c)
+HAVE_FW       := $(wildcard firmware/fw.h)
 
 # images built for every emulated variant; the hardware variant gets the control image only
-# (fw_step images - pil_fw, bench_fw, control - follow once firmware/fw.h is in main; not yet wired)
 MCU_IMAGES := selftest faulttest $(if $(HAVE_MODEL_FX),pil_qddot pil_qddot_bad bench_qddot) \
-              $(if $(HAVE_REF_CTL),bench_ref)
-MCU_IMAGES_HW :=
+              $(if $(HAVE_REF_CTL),bench_ref) $(if $(HAVE_FW),pil_fw pil_fw_bad bench_fw control)
+MCU_IMAGES_HW := $(if $(HAVE_FW),control)
 
 # sources per image (besides the HAL and board)
 MCU_SRC_selftest      := tests/mcu/selftest.c
@@ -49,7 +49,7 @@ MCU_SRC_pil_qddot_bad := tests/mcu/pil_qddot.c $(MCU_BUILD)/gen/pil_qddot_bad.c 
 MCU_SRC_bench_qddot   := tests/mcu/bench_qddot.c tests/mcu/bench_mark.c $(MCU_CTL_SRCS)
 MCU_SRC_pil_fw        := tests/mcu/pil_fw.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)
 MCU_SRC_pil_fw_bad    := tests/mcu/pil_fw.c $(MCU_BUILD)/gen/pil_fw_bad.c $(MCU_CTL_SRCS)
-MCU_SRC_bench_fw      := tests/mcu/bench_fw.c tests/mcu/bench_mark.c $(MCU_CTL_SRCS)
+MCU_SRC_bench_fw      := tests/mcu/bench_fw.c tests/mcu/bench_mark.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)
 MCU_SRC_control       := hal/mcu/app_main.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_ref     := tests/mcu/bench_ref.c tests/mcu/bench_mark.c tests/mcu/twin_libm.c host_sim/ref_ctl.c
 

@@ -37,9 +37,14 @@ for elf in $M/m4f/*.elf $M/m3/*.elf $M/m4f-hw/*.elf; do [ -f "$elf" ] && arm-non
 # 3. worst-case stack: the control step, and the whole image (main path + the deepest exception
 # handler + the hardware exception frame: 8 words, 26 with the FP context on the M4F)
 symval() { arm-none-eabi-nm "$1" | awk -v s="$2" '$3 == s { print $1 }'; }
-stack_check() { # $1 variant, $2 image, $3 step function
+stack_check() { # $1 variant, $2 image, $3 step function [, $4 loop function]
     elf="$M/$1/$2.elf"; [ -f "$elf" ] || return 0
     step=$(sh tests/mcu/stack_depth.sh "$elf" "$3" "$M/$1/obj") || { echo "FAIL: $1 $2: stack analysis of $3: $step"; fail=1; return; }
+    loop=""
+    if [ $# -ge 4 ]; then
+        loop=$(sh tests/mcu/stack_depth.sh "$elf" "$4" "$M/$1/obj") || { echo "FAIL: $1 $2: stack analysis of $4: $loop"; fail=1; return; }
+        loop="; $4 $(echo "$loop" | awk '{ print $3 }') B"
+    fi
     mainp=$(sh tests/mcu/stack_depth.sh "$elf" Reset_Handler "$M/$1/obj") || { echo "FAIL: $1 $2: stack analysis: $mainp"; fail=1; return; }
     isr1=$(sh tests/mcu/stack_depth.sh "$elf" SysTick_Handler "$M/$1/obj" | awk '{ print $3 }')
     isr2=$(sh tests/mcu/stack_depth.sh "$elf" mcu_fault_handler "$M/$1/obj" | awk '{ print $3 }')
@@ -47,20 +52,27 @@ stack_check() { # $1 variant, $2 image, $3 step function
     lo=$(symval "$elf" _sstack); hi=$(symval "$elf" _estack)
     region=$(( 0x$hi - 0x$lo ))
     s_step=$(echo "$step" | awk '{ print $3 }'); s_main=$(echo "$mainp" | awk '{ print $3 }')
-    isr=$isr1; [ "${isr2:-0}" -gt "${isr:-0}" ] && isr=$isr2
-    total=$(( s_main + isr + xf ))
-    echo "stack $1 $2: $3 $s_step B ($(echo "$step" | awk '{ print $5 }')); image worst case $total B = main path $s_main + handler $isr + exception frame $xf; stack region $region B"
+    isr=${isr1:-0}; [ "${isr2:-0}" -gt "$isr" ] && isr=$isr2
+    # a fault can be taken inside SysTick: both handlers nest, each with its own frame
+    total=$(( s_main + ${isr1:-0} + xf + ${isr2:-0} + xf ))
+    echo "stack $1 $2: $3 $s_step B ($(echo "$step" | awk '{ print $5 }'))$loop; image worst case $total B = main path $s_main + SysTick ${isr1:-0} + fault handler ${isr2:-0} + 2 exception frames of $xf; stack region $region B"
     if [ "$total" -gt "$region" ]; then echo "FAIL: $1 $2: worst-case stack $total B exceeds the $region B stack region"; fail=1; fi
 }
 for v in m4f m3; do
     if [ -f "$M/$v/bench_fw.elf" ]; then stack_check $v bench_fw fw_step; else stack_check $v bench_qddot model_fx_qddot; fi
+    stack_check $v control fw_step fw_run
 done
-[ -f "$M/m4f-hw/control.elf" ] && stack_check m4f-hw control fw_step
+stack_check m4f-hw control fw_step fw_run
 
 # 4. goals for the M4F control image: RAM (data + bss + stack) <= 4 KiB, flash <= 16 KiB
-img=$M/m4f/control.elf; [ -f "$img" ] || img=$M/m4f/bench_qddot.elf
-set -- $(arm-none-eabi-size "$img" | tail -n 1)
-flash=$(( $1 + $2 )); ram=$(( $2 + $3 ))
-verdict() { [ "$1" -le "$2" ] && echo ok || echo "over the goal"; }
-echo "goal $(basename "$img") (M4F): flash (text+data) $flash B <= 16384: $(verdict $flash 16384); RAM (data+bss+stack) $ram B <= 4096: $(verdict $ram 4096)"
+# (bss includes the 2 KiB stack region, linker/sections.ld). Both the emulated image and the
+# one for the chip are shown; the goal is about the chip's.
+verdict() { [ "$1" -le "$2" ] && echo ok || echo "NOT MET"; }
+for img in $M/m4f-hw/control.elf $M/m4f/control.elf; do
+    [ -f "$img" ] || continue
+    set -- $(arm-none-eabi-size "$img" | tail -n 1)
+    flash=$(( $1 + $2 )); ram=$(( $2 + $3 ))
+    stk=$(( 0x$(symval "$img" _estack) - 0x$(symval "$img" _sstack) ))
+    echo "goal $img (M4F): flash (text+data) $flash B <= 16384: $(verdict $flash 16384); RAM (data+bss+stack) $ram B <= 4096: $(verdict $ram 4096) (of which stack region $stk B, fw_t and HAL state $(( ram - stk )) B)"
+done
 exit $fail

@@ -26,6 +26,17 @@ expect_fail() {
     fi
 }
 
+# the fw trace must be a real walk: at least 2 s at 1 kHz and at least two stance swaps (impacts)
+vec="$BUILD/mcu/gen/pil_fw_vec.c"
+if [ -f "$vec" ]; then
+    set -- $(sed -n 's/^const pil_fw_final_t pil_fw_final = {\(-*[0-9]*\), \([0-9]*\)u, \([0-9]*\)u, \([0-9]*\)u, \([0-9]*\)u};$/\1 \2 \3 \4 \5/p' "$vec")
+    if [ $# -ne 5 ] || [ "$4" -lt 2000 ] || [ "$2" -lt 2 ]; then
+        echo "FAIL: $vec: want >= 2000 ticks and >= 2 stance swaps, got '$*' (state swaps fault ticks walk_ticks)"; fail=1
+    else
+        echo "pil fw trace: $4 ticks ($5 in WALK), $2 stance swaps, final state $1, fault $3"
+    fi
+fi
+
 for v in m4f m3; do
     if [ -f "$BUILD/mcu/$v/pil_qddot.elf" ]; then
         expect_pass "$v" "$BUILD/mcu/$v/pil_qddot.elf" "$BUILD/mcu/gen/pil_qddot_vec.c" "pil qddot"

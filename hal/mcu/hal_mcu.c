@@ -166,6 +166,22 @@ void hal_mcu_set_sensors(const hal_sensors_t *sensors)
     s_have_sensors = true;
 }
 
+#ifdef MCU_EMULATED
+void hal_mcu_stub_sensors(void)
+{
+    const q2_29_t th1 = -FX_Q2_29(0.39269908169872414), th2 = FX_Q2_29(0.39269908169872414);
+    const q2_29_t th3 = FX_Q2_29(0.49647);
+    const hal_sensors_t sn = {
+        .hip = {{th3 - th1, 0, 0u, true}, {th3 - th2, 0, 0u, true}},
+        .imu_pitch = {th3, 0, 0u, true},
+        .foot_contact = {true, true},
+        .contact_valid = true,
+        .drive_fault = {0u, 0u},
+    };
+    hal_mcu_set_sensors(&sn);
+}
+#endif
+
 void hal_mcu_get_torques(q9_22_t torque_nm[HAL_NLEGS])
 {
     torque_nm[HAL_LEG_A] = s_torque_nm[HAL_LEG_A];

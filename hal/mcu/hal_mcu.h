@@ -27,6 +27,14 @@
 void hal_mcu_set_sensors(const hal_sensors_t *sensors);
 /* The torques last accepted by hal_write_torques() (0 while disabled). */
 void hal_mcu_get_torques(q9_22_t torque_nm[HAL_NLEGS]);
+#ifdef MCU_EMULATED
+/* Emulation only: the stub sensor source. Installs, as the snapshot, the robot held still in
+ * the pose just after a landing on leg A (hal/sim's default start: theta = (-pi/8, pi/8,
+ * 0.49647) rad, so phi_A = theta3 - theta1, phi_B = theta3 - theta2), every rate 0, every
+ * channel valid and fresh (age 0), both feet in contact, no drive fault. It does not move:
+ * the control image shows the loop, not a walk (the walk is pil_fw's trace). */
+void hal_mcu_stub_sensors(void);
+#endif
 /* Emulation: hal_wait_next_tick() returns HAL_ERR_STOP after this many ticks (0 = never). */
 void hal_mcu_set_tick_limit(uint32_t ticks);
 /* Ticks since hal_init(), deadline misses, faults reported so far. */

@@ -11,3 +11,8 @@ __attribute__((noinline, noipa)) void bench_end(void)
 {
     __asm__ volatile("" ::: "memory");
 }
+
+__attribute__((noinline, noipa)) void bench_tag(void)
+{
+    __asm__ volatile("" ::: "memory");
+}

@@ -8,5 +8,7 @@
  * measure an empty window first and subtract it. */
 void bench_begin(void);
 void bench_end(void);
+/* Tag the window just ended (the plugin prints `icount tag <window>`): bench_fw marks WALK ticks. */
+void bench_tag(void);
 
 #endif /* BENCH_MARK_H */

@@ -1,0 +1,26 @@
+/* pil_fw_replay.h - unpack one recorded fw_step tick (tests/mcu/pil_vectors.h) into the hal_sensors_t the firmware read */
+/* SPDX-License-Identifier: MIT */
+#ifndef PIL_FW_REPLAY_H
+#define PIL_FW_REPLAY_H
+
+#include "../../hal/hal.h"
+#include "pil_vectors.h"
+
+/* The inverse of biped-pilgen's packing (host_sim/pil_fw.c checks the round trip on the host). */
+static inline void pil_fw_unpack(const pil_fw_vec_t *v, hal_sensors_t *sn)
+{
+    hal_channel_t *ch[3] = {&sn->hip[HAL_LEG_A], &sn->hip[HAL_LEG_B], &sn->imu_pitch};
+    for (unsigned i = 0; i < 3u; i++) {
+        ch[i]->angle_rad = v->angle_rad[i];
+        ch[i]->rate_rad_s = v->rate_rad_s[i];
+        ch[i]->age_us = v->age_us[i];
+        ch[i]->valid = (v->flags & (PIL_FW_VALID_HIP_A << i)) != 0u;
+    }
+    sn->foot_contact[HAL_LEG_A] = (v->flags & PIL_FW_CONTACT_A) != 0u;
+    sn->foot_contact[HAL_LEG_B] = (v->flags & PIL_FW_CONTACT_B) != 0u;
+    sn->contact_valid = (v->flags & PIL_FW_CONTACT_VALID) != 0u;
+    sn->drive_fault[HAL_LEG_A] = v->drive_fault[0];
+    sn->drive_fault[HAL_LEG_B] = v->drive_fault[1];
+}
+
+#endif /* PIL_FW_REPLAY_H */
