@@ -19,6 +19,7 @@ typedef struct {
     cmd_mode_t mode;
     int fixed;
     model_params_t params;
+    model_fx_params_t fx_params; /* from params, for --fixed */
 } options_t;
 
 static const char USAGE[] =
@@ -45,6 +46,27 @@ static const char USAGE[] =
     "upward vertical, positive toward +x; u1 stance-hip motor, u2 swing-hip motor.\n"
     "Blank lines and lines starting with # are ignored. A malformed line is reported on\n"
     "stderr with its line number and skipped; the exit status is then 2.\n";
+
+/* x to the nearest Q(31-f).f integer; -1 if it does not fit (no silent saturation). */
+static int to_fx(double x, int frac_bits, int32_t *out)
+{
+    const double v = nearbyint(ldexp(x, frac_bits));
+    if (!(v >= (double)INT32_MIN && v <= (double)INT32_MAX)) return -1;
+    *out = (int32_t)v;
+    return 0;
+}
+
+static const char *fx_strerror(model_fx_err_t e)
+{
+    switch (e) {
+    case MODEL_FX_OK: return "ok";
+    case MODEL_FX_ESINGULAR: return "det D out of its physical range";
+    case MODEL_FX_ESAT: return "an intermediate saturated (result not to be trusted)";
+    case MODEL_FX_EPARAM: return "parameters not representable in the fixed-point formats";
+    case MODEL_FX_ENULL: return "a NULL argument";
+    }
+    return "unknown fixed-point error";
+}
 
 /* Set one named parameter from text; returns 0 or prints an error and returns -1. */
 static int set_param(model_params_t *p, const char *item)
@@ -159,45 +181,22 @@ static int parse_args(int argc, char **argv, options_t *o)
         fprintf(stderr, "biped-model: --fixed applies to qddot only\n");
         return -1;
     }
+    if (o->fixed) {
+        const model_fx_err_t e = model_fx_params_from(&o->params, &o->fx_params);
+        if (e != MODEL_FX_OK) {
+            fprintf(stderr, "biped-model: --fixed: %s\n", fx_strerror(e));
+            return -1;
+        }
+    }
     return 0;
-}
-
-/* Weak until model/model_fx.c is in the tree: the command still links and says what is
- * missing (the same arrangement as cmd_pilgen.c). */
-model_fx_err_t model_fx_qddot(const model_fx_params_t *p, const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3],
-                              const q9_22_t u_nm[2], q8_23_t ddq_rad_s2[3]) __attribute__((weak));
-extern const model_fx_params_t MODEL_FX_PARAMS_DEFAULT __attribute__((weak));
-
-/* x to the nearest Q(31-f).f integer; -1 if it does not fit (no silent saturation). */
-static int to_fx(double x, int frac_bits, int32_t *out)
-{
-    const double v = nearbyint(ldexp(x, frac_bits));
-    if (!(v >= (double)INT32_MIN && v <= (double)INT32_MAX)) return -1;
-    *out = (int32_t)v;
-    return 0;
-}
-
-static int params_are_default(const model_params_t *p)
-{
-    const model_params_t *d = &MODEL_PARAMS_DEFAULT;
-    return p->r_m == d->r_m && p->l_m == d->l_m && p->m_kg == d->m_kg && p->mh_kg == d->mh_kg &&
-           p->mt_kg == d->mt_kg && p->g_m_s2 == d->g_m_s2;
 }
 
 /* Fixed-point qddot: angles wrapped to [-pi, pi] (the model depends on them only through
  * sin and cos), then rounded to Q2.29, rates to Q5.26, torques to Q9.22; ddq from
  * model_fx_qddot in Q8.23, printed as decimals. Returns 0 or -1 with why. */
-static int fixed_qddot(const model_params_t *p, const double in[8], double ddq[3], char *why, size_t why_len)
+static int fixed_qddot(const model_fx_params_t *p, const double in[8], double ddq[3], char *why, size_t why_len)
 {
     static const char *const names[8] = {"q1", "q2", "q3", "dq1", "dq2", "dq3", "u1", "u2"};
-    if (model_fx_qddot == NULL || &MODEL_FX_PARAMS_DEFAULT == NULL) {
-        snprintf(why, why_len, "the fixed-point model is not built in yet (model/model_fx.c missing)");
-        return -1;
-    }
-    if (!params_are_default(p)) {
-        snprintf(why, why_len, "--fixed supports the default parameters only in this build");
-        return -1;
-    }
     int32_t fx[8];
     for (int i = 0; i < 8; i++) {
         const int f = i < 3 ? FX_F_Q2_29 : (i < 6 ? FX_F_Q5_26 : FX_F_Q9_22);
@@ -209,10 +208,9 @@ static int fixed_qddot(const model_params_t *p, const double in[8], double ddq[3
         }
     }
     q8_23_t out[3];
-    const model_fx_err_t e = model_fx_qddot(&MODEL_FX_PARAMS_DEFAULT, fx, fx + 3, fx + 6, out);
+    const model_fx_err_t e = model_fx_qddot(p, fx, fx + 3, fx + 6, out);
     if (e != MODEL_FX_OK) {
-        snprintf(why, why_len, "fixed-point model: %s",
-                 e == MODEL_FX_ESAT ? "an intermediate saturated" : "det D out of range");
+        snprintf(why, why_len, "fixed-point model: %s", fx_strerror(e));
         return -1;
     }
     for (int i = 0; i < 3; i++) ddq[i] = ldexp((double)out[i], -FX_F_Q8_23);
@@ -226,7 +224,7 @@ static int eval_record(const options_t *o, const double *in, double *out, size_t
     switch (o->mode) {
     case MODE_QDDOT:
         *n_out = 3;
-        if (o->fixed) return fixed_qddot(p, in, out, why, why_len);
+        if (o->fixed) return fixed_qddot(&o->fx_params, in, out, why, why_len);
         model_qddot(p, in, in + 3, in + 6, out);
         return 0;
     case MODE_IMPACT: {

@@ -113,8 +113,10 @@ S
     paste -d' ' "$TMP/dbl" "$TMP/fxout" | awk 'function abs(x) { return x < 0 ? -x : x }
       { for (i = 1; i <= 3; i++) if (abs($i - $(i+3)) > 1e-5) { print "line " NR " ddq" i ": " $i " vs " $(i+3); bad=1 } }
       END { if (NR != 4) bad=1; exit bad }' && ok "$tag qddot --fixed = qddot within 1e-5" || fail "$tag qddot --fixed differs"
-  elif grep -q 'not built in' "$TMP/fxerr"; then
-    echo "note: $tag qddot --fixed not available yet (fixed-point model not merged)"
+    "$BIN" qddot --fixed --params g=9.8,l=0.6,MT=8 <"$TMP/fx" >"$TMP/fxout" && "$BIN" qddot --params g=9.8,l=0.6,MT=8 <"$TMP/fx" >"$TMP/dbl"
+    paste -d' ' "$TMP/dbl" "$TMP/fxout" | awk 'function abs(x) { return x < 0 ? -x : x }
+      { for (i = 1; i <= 3; i++) if (abs($i - $(i+3)) > 1e-5) { print "line " NR " ddq" i ": " $i " vs " $(i+3); bad=1 } }
+      END { if (NR != 4) bad=1; exit bad }' && ok "$tag qddot --fixed --params = qddot --params within 1e-5" || fail "$tag qddot --fixed --params differs"
   else
     fail "$tag qddot --fixed: $(head -n 2 "$TMP/fxerr")"
   fi
@@ -161,6 +163,11 @@ S
   check_arg_err 'unknown option "--bogus"' energy --bogus
   check_arg_err '--fixed applies to qddot only' energy --fixed
   check_arg_err 'one mode only' energy impact
+  check_arg_err 'not representable in the fixed-point formats' qddot --fixed --params m=100
+  # a state outside the fixed-point range is a per-line error, the others still print
+  printf '0 0 0 0 0 0 0 0\n0 0 0 40 0 0 0 0\n0 0 0 0 0 0 0 0\n' | "$BIN" qddot --fixed >"$TMP/out" 2>"$TMP/err"; rc=$?
+  [ $rc -eq 2 ] && grep -q 'line 2: dq1 = 40 outside the fixed-point range of Q5.26' "$TMP/err" && [ "$(wc -l <"$TMP/out")" -eq 2 ] \
+    && ok "$tag qddot --fixed: out-of-range state reported by line" || fail "$tag qddot --fixed out-of-range (exit $rc)"
 done
 
 [ $fails -eq 0 ] && { echo "check_model_cli: all passed"; exit 0; }
