@@ -3,6 +3,8 @@
 set -u
 PKGS="make gcc clang libclang-rt-14-dev libcmocka-dev libnlopt-dev gcc-arm-none-eabi binutils-arm-none-eabi
 qemu-system-arm qemu-system-x86 can-utils busybox-static cpio iproute2 kmod"
+# tests/check_deps.sh replaces the list to exercise the missing-package paths
+[ -n "${BIPED_DEPS_PKGS:-}" ] && PKGS=$BIPED_DEPS_PKGS
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
