@@ -446,7 +446,7 @@ static void draw_impacts(svg_t *s, const run_t *r, const svg_panel_t *p)
 
 static void draw_tpanel(svg_t *s, const run_t *r, const tpanel_t *tp, double y0, bool last)
 {
-    svg_panel_t p = {80.0, y0, FIG_W - 110.0, PANEL_H, 0, 0, 0, 0, 0};
+    svg_panel_t p = {80.0, y0, FIG_W - 225.0, PANEL_H, 0, 0, 0, 0, 0}; /* legend on the right */
     panel_range(r, tp, &p);
     svg_panel_axes(s, &p, tp->title, last ? "time t (s)" : NULL, tp->ylabel);
     draw_impacts(s, r, &p);
@@ -463,7 +463,7 @@ static void draw_tpanel(svg_t *s, const run_t *r, const tpanel_t *tp, double y0,
     }
     if (r->n_imp > 0) names[nl] = "impact", colors[nl] = "#999999", dashes[nl++] = "3,3";
     if (tp->limit > 0.0) names[nl] = "drive limit", colors[nl] = "#d62728", dashes[nl++] = "8,4";
-    svg_panel_legend(s, &p, nl, names, colors, dashes);
+    svg_legend(s, p.x0 + p.w + 8.0, p.y0, nl, names, colors, dashes);
 }
 
 static int time_plot(const run_t *r, const char *path, const char *what, const tpanel_t *tp, int np, char *err,
@@ -547,7 +547,7 @@ static int plot_phase(const run_t *r, const char *dir, char *err, size_t err_len
     char path[4096];
     snprintf(path, sizeof path, "%s/phase.svg", dir);
     svg_t s;
-    if (svg_open(&s, path, 760, 640, err, err_len) != 0) return -1;
+    if (svg_open(&s, path, 760, 690, err, err_len) != 0) return -1;
     draw_summary(&s, r);
     svg_panel_t p = {90.0, 80.0, 640.0, 490.0, 0, 0, 0, 0, 0};
     double xlo = (double)INFINITY, xhi = -xlo, ylo = xlo, yhi = -xlo;
@@ -574,8 +574,8 @@ static int plot_phase(const run_t *r, const char *dir, char *err, size_t err_len
     static const char *const names[] = {"whole window (sampled)", "last rows at full rate", "impact jump"};
     static const char *const colors[] = {"#7f7f7f", COLOR_A, "#d62728"};
     static const char *const dashes[] = {"1,3", NULL, "4,3"};
-    svg_panel_legend(&s, &p, 3, names, colors, dashes);
-    svg_text(&s, 12, 620, 11, "start", "fill=\"#555\"",
+    svg_legend(&s, p.x0, 612.0, 3, names, colors, dashes);
+    svg_text(&s, 300, 630, 11, "start", "fill=\"#555\"",
              "line: the last %zu rows (%.2f s); dots: every %lu-th row of the window", r->ring_n,
              r->t_last - r->ring_t[(r->ring_head + NRING - r->ring_n) % NRING], r->ph_stride);
     return svg_close(&s, path, err, err_len);

@@ -213,13 +213,17 @@ void svg_panel_vline(svg_t *s, const svg_panel_t *p, double x, const char *color
     svg_line(s, svg_px(p, x), p->y0, svg_px(p, x), p->y0 + p->h, color, width, dash);
 }
 
-void svg_panel_legend(svg_t *s, const svg_panel_t *p, size_t n, const char *const *names, const char *const *colors,
-                      const char *const *dashes)
+static double legend_width(size_t n, const char *const *names)
 {
     double w = 0.0;
-    for (size_t i = 0; i < n; i++) w = fmax(w, 7.0 * (double)strlen(names[i]));
-    w += 40.0;
-    double x = p->x0 + p->w - w - 6, y = p->y0 + 6;
+    for (size_t i = 0; i < n; i++) w = fmax(w, 6.5 * (double)strlen(names[i]));
+    return w + 40.0;
+}
+
+void svg_legend(svg_t *s, double x, double y, size_t n, const char *const *names, const char *const *colors,
+                const char *const *dashes)
+{
+    double w = legend_width(n, names);
     fprintf(s->f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"white\" fill-opacity=\"0.85\" "
             "stroke=\"#999\"/>\n", x, y, w, 16.0 * (double)n + 6.0);
     for (size_t i = 0; i < n; i++) {
@@ -227,4 +231,10 @@ void svg_panel_legend(svg_t *s, const svg_panel_t *p, size_t n, const char *cons
         svg_line(s, x + 6, yy - 4, x + 28, yy - 4, colors[i], 2.0, dashes != NULL ? dashes[i] : NULL);
         svg_text(s, x + 33, yy, 11, "start", NULL, "%s", names[i]);
     }
+}
+
+void svg_panel_legend(svg_t *s, const svg_panel_t *p, size_t n, const char *const *names, const char *const *colors,
+                      const char *const *dashes)
+{
+    svg_legend(s, p->x0 + p->w - legend_width(n, names) - 6, p->y0 + 6, n, names, colors, dashes);
 }

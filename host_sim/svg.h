@@ -54,6 +54,9 @@ void svg_panel_dots(svg_t *s, const svg_panel_t *p, const double *x, const doubl
 void svg_panel_hline(svg_t *s, const svg_panel_t *p, double y, const char *color, double width, const char *dash);
 void svg_panel_vline(svg_t *s, const svg_panel_t *p, double x, const char *color, double width, const char *dash);
 
+/* A legend box with its top-left corner at (x, y) px: n entries, a line sample in colors[i], dashes[i] (may be NULL). */
+void svg_legend(svg_t *s, double x, double y, size_t n, const char *const *names, const char *const *colors,
+                const char *const *dashes);
 /* A legend in the panel's top-right corner: n entries, a line sample in colors[i], dashes[i] (may be NULL). */
 void svg_panel_legend(svg_t *s, const svg_panel_t *p, size_t n, const char *const *names, const char *const *colors,
                       const char *const *dashes);

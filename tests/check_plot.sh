@@ -79,8 +79,10 @@ expect_err() { # $1 label, $2 pattern (grep -E) the message must match, rest: co
 }
 
 gen_walk 20 >"$TMP/walk.csv"
-"$SIM" --steps 3 --quiet --log "$TMP/sim.csv" 2>/dev/null
+"$SIM" --steps 3 --log "$TMP/sim.csv" >"$TMP/sim.out" 2>/dev/null
 [ -s "$TMP/sim.csv" ] || fail "biped-sim wrote no log"
+# biped-sim's own summary: steps, stance foot x, average speed over steps 2..n (exact impact times)
+sim_sum=$(sed -n 's/^summary: \([0-9]*\) steps in .* x = \([-0-9.]*\) m\(, average speed \([-0-9.]*\) m\/s\)*.*/\1 \2 \4/p' "$TMP/sim.out")
 # expected gait figures of the synthetic walk (from the generator's own constants)
 want=$(awk 'BEGIN { printf "20 steps.*\nperiod 0.700 s, step %.3f m, speed %.3f m/s", 2 * sin(0.3927), 2 * sin(0.3927) / 0.7 }')
 
@@ -92,6 +94,15 @@ for BIN in "$BUILD/host/biped-plot" "$BUILD/asan/biped-plot"; do
     run_ok "$BIN" "$TMP/sim.csv" "$TMP/$tag-sim" "$tag biped-sim log" --every 20
     check_strobe "$TMP/sim.csv" "$TMP/$tag-sim/strobe.svg" "$tag biped-sim log"
     check_anim "$TMP/$tag-sim/walk.svg" "$tag biped-sim log"
+    # the plot's summary against biped-sim's: same steps and distance (x0 = 0); speed within 1 %
+    # (the plot sees impacts at tick resolution, 1 ms in >= 1.4 s between the first and last impact)
+    if echo "$sim_sum $(head -n 2 "$TMP/out" | tr '\n' ' ')" | awk '{ n = $1; x = $2; v = $3
+         if (!match($0, /: [0-9]+ steps/)) exit 1; ps = substr($0, RSTART + 2, RLENGTH - 8) + 0
+         if (!match($0, /distance [-0-9.]+/)) exit 1; pd = substr($0, RSTART + 9, RLENGTH - 9) + 0
+         pv = v; if (match($0, /speed [-0-9.]+/)) pv = substr($0, RSTART + 6, RLENGTH - 6) + 0
+         d = pd - x; if (d < 0) d = -d; e = (v == "") ? 0 : (pv - v) / v; if (e < 0) e = -e
+         exit !(ps == n && d < 1e-3 && e < 0.01) }'; then ok "$tag summary matches biped-sim's ($sim_sum)"
+    else fail "$tag summary '$(head -n 2 "$TMP/out" | tr '\n' ' ')' vs biped-sim '$sim_sum'"; fi
 
     run_ok "$BIN" "$TMP/walk.csv" "$TMP/$tag-walk" "$tag synthetic walk"
     check_strobe "$TMP/walk.csv" "$TMP/$tag-walk/strobe.svg" "$tag synthetic walk"
