@@ -37,7 +37,7 @@
 #define CAN_CFG_ID_IMU 0x080u      /* torso IMU, firmware/can_imu.h (outside the drive range) */
 #define CAN_CFG_NDRIVES 2
 
-/* Control period and the fault policy's limits (hal/socketcan/can_policy.h). */
+/* Control period and the fault policy's limits (firmware/can_policy.h). */
 #define CAN_CFG_TICK_US 1000u
 #define CAN_CFG_STALE_DEGRADE_TICKS 3u   /* misses in a row -> degrade (zero torque) */
 #define CAN_CFG_SAFE_AFTER_US 20000u     /* no reply for this long -> safe state */

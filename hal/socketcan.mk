@@ -12,9 +12,6 @@ $(BUILD)/$(1)/libhalcan.a: $$($(1)_HALCAN_OBJS)
 # libhalcan twice: libcore's firmware calls hal_* (resolved by the second pass)
 $(BUILD)/$(1)/biped-fwcan: $$($(1)_OBJ)/hal/socketcan/main_fwcan.o $(BUILD)/$(1)/libhalcan.a $(BUILD)/$(1)/libhost.a $(BUILD)/$(1)/libcore.a
 	$$(CC_$(1)) $$(LDFLAGS_$(1)) -o $$@ $$< $(BUILD)/$(1)/libhalcan.a $(BUILD)/$(1)/libhost.a $(BUILD)/$(1)/libcore.a $(BUILD)/$(1)/libhalcan.a $(LDLIBS_HOST)
-$(BUILD)/$(1)/tests/test_can_policy: $$($(1)_OBJ)/tests/test_can_policy.o $(BUILD)/$(1)/libhalcan.a $$($(1)_LIBS)
-	@mkdir -p $$(@D)
-	$$(CC_$(1)) $$(LDFLAGS_$(1)) -o $$@ $$< $(BUILD)/$(1)/libhalcan.a $$($(1)_LIBS) $(LDLIBS_TEST)
 endef
 $(eval $(call HALCAN_VARIANT,host))
 $(eval $(call HALCAN_VARIANT,asan))
@@ -25,7 +22,7 @@ TEST_DEPS += $(BUILD)/host/biped-fwcan $(BUILD)/asan/biped-fwcan
 FUZZ_SECS ?= 60
 FUZZ_SRCS := $(sort $(wildcard tests/fuzz/fuzz_*.c))
 FUZZ_BINS := $(patsubst tests/fuzz/%.c,$(BUILD)/fuzz/%,$(FUZZ_SRCS))
-FUZZ_LIB_SRCS := firmware/can_proto.c firmware/can_imu.c hal/socketcan/can_policy.c host_sim/drive.c
+FUZZ_LIB_SRCS := firmware/can_proto.c firmware/can_imu.c firmware/can_policy.c host_sim/drive.c
 FUZZ_CFLAGS := $(WARN) $(INC) $(HOST_DEFS) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 $(BUILD)/fuzz/%: tests/fuzz/%.c $(FUZZ_LIB_SRCS)
 	@mkdir -p $(@D)

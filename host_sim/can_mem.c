@@ -2,7 +2,11 @@
 /* SPDX-License-Identifier: MIT */
 #include "can_mem.h"
 
+#include <math.h>
 #include <string.h>
+
+#include "can_config.h"
+#include "can_imu.h"
 
 void can_mem_init(can_mem_queue_t *q)
 {
@@ -57,4 +61,80 @@ void can_mem_reading_through_wire(const can_ranges_t *ranges, q2_29_t angle_rad,
     if (angle_out_rad) *angle_out_rad = can_proto_pos_to_q2_29(rep.p_rad);
     if (rate_out_rad_s) *rate_out_rad_s = can_proto_rate_to_q5_26(rep.v_rad_s);
     if (t_out_nm) *t_out_nm = rep.t_nm;
+}
+
+/* ---- the far end of the bus ------------------------------------------------------- */
+
+void can_mem_far_init(can_mem_far_t *f, const drive_config_t cfg[2])
+{
+    memset(f, 0, sizeof *f);
+    for (int i = 0; i < 2; i++) {
+        drive_config_t c;
+        if (cfg != NULL) c = cfg[i];
+        else drive_config_default(&c, i == 0 ? CAN_CFG_ID_DRIVE_A : CAN_CFG_ID_DRIVE_B);
+        drive_init(&f->drv[i], &c);
+    }
+    f->contact_threshold_m = 1e-3;
+}
+
+void can_mem_far_measure(const plant_t *p, int i, double *phi_rad, double *dphi_rad_s)
+{
+    const plant_state_t *s = &p->s;
+    int k = (i == s->stance_leg) ? 0 : 1; /* model label of physical leg i */
+    *phi_rad = s->q_rad[2] - s->q_rad[k];  /* phi_i = theta3 - theta_leg_i */
+    *dphi_rad_s = s->dq_rad_s[2] - s->dq_rad_s[k];
+}
+
+static void measure_all(can_mem_far_t *f, const plant_t *p)
+{
+    for (int i = 0; i < 2; i++) {
+        double a, w;
+        can_mem_far_measure(p, i, &a, &w);
+        drive_set_measured(&f->drv[i], a, w);
+    }
+}
+
+int can_mem_far_on_frame(can_mem_far_t *f, const plant_t *p, const can_frame8_t *in, uint64_t now_us,
+                         can_frame8_t *reply)
+{
+    measure_all(f, p);
+    for (int i = 0; i < 2; i++)
+        if (drive_on_frame(&f->drv[i], in, now_us, reply)) return i;
+    return -1;
+}
+
+static int32_t fx_round_sat(double x, int frac)
+{
+    double v = ldexp(x, frac);
+    if (!(v == v)) return 0;
+    if (v >= 2147483647.0) return INT32_MAX;
+    if (v <= -2147483648.0) return INT32_MIN;
+    return (int32_t)lround(v);
+}
+
+void can_mem_far_imu(can_mem_far_t *f, const plant_t *p, can_frame8_t *out)
+{
+    const double pi = 3.14159265358979323846;
+    const plant_state_t *s = &p->s;
+    double th3 = s->q_rad[2] - 2.0 * pi * floor((s->q_rad[2] + pi) / (2.0 * pi));
+    double xz[2];
+    plant_swing_foot(p, xz);
+    unsigned st = CAN_IMU_STATUS_CONTACT_VALID;
+    st |= s->stance_leg == PLANT_LEG_A ? CAN_IMU_STATUS_CONTACT_A : CAN_IMU_STATUS_CONTACT_B;
+    if (xz[1] <= f->contact_threshold_m)
+        st |= s->stance_leg == PLANT_LEG_A ? CAN_IMU_STATUS_CONTACT_B : CAN_IMU_STATUS_CONTACT_A;
+    can_imu_msg_t m = {.pitch_rad = fx_round_sat(th3, FX_F_Q2_29), .pitch_rate_rad_s = fx_round_sat(s->dq_rad_s[2], FX_F_Q5_26),
+                       .counter = f->imu_counter, .status = (uint8_t)st};
+    can_imu_pack(&m, out);
+    f->imu_counter = (uint8_t)((f->imu_counter + 1u) & 0xFu);
+    f->n_imu++;
+}
+
+void can_mem_far_torques(can_mem_far_t *f, const plant_t *p, uint64_t now_us, double dt_s, double tau_nm[2])
+{
+    measure_all(f, p);
+    for (int i = 0; i < 2; i++) {
+        tau_nm[i] = drive_torque_nm(&f->drv[i], now_us);
+        drive_step_thermal(&f->drv[i], dt_s);
+    }
 }

@@ -1,4 +1,4 @@
-/* cmd_drives.c - biped-drives: both drive stand-ins, a plant and the torso IMU node on a SocketCAN interface */
+/* cmd_drives.c - biped-drives: the walker's plant with both drive stand-ins and the torso IMU node on a CAN interface */
 /* SPDX-License-Identifier: MIT */
 #include <errno.h>
 #include <math.h>
@@ -16,37 +16,49 @@
 #include <linux/can/raw.h>
 
 #include "can_config.h"
-#include "can_imu.h"
-#include "drive.h"
+#include "can_mem.h"
+#include "fw.h"
+#include "gait_zd.h"
+#include "gaits.h"
+#include "sim/hal_sim_wire.h"
+#include "sim_report.h"
 
 static const char USAGE[] =
     "usage: biped-drives [options]\n"
-    "  Runs the two hip drive stand-ins (IDs 0x001, 0x002), a plant and the torso IMU node\n"
-    "  (ID 0x080) on a CAN interface; replies go to 0x000 (docs/can.md).\n"
+    "  The robot's side of the CAN bus: the plant (host_sim/plant.h, the one biped-sim uses),\n"
+    "  the two hip drive stand-ins (host_sim/drive.h, IDs 0x001, 0x002, replies to 0x000) and\n"
+    "  the torso node (IMU pitch, rate and both foot switches, ID 0x080) (docs/can.md).\n"
+    "  Prints biped-sim's per-step table (host_sim/sim_report.h) on stdout.\n"
     "  --if NAME            interface (default vcan0)\n"
-    "  --lockstep           the plant advances one 1 ms tick when both drives got a frame (default)\n"
+    "  --lockstep           the plant advances one 1 ms tick when both drives got their frame\n"
+    "                       of the tick (default; deterministic)\n"
     "  --wall               the plant advances every 1 ms of wall-clock time\n"
-    "  --ticks N            stop after N plant ticks (default 0: until SIGINT/SIGTERM)\n"
+    "  --in-process         no CAN interface: run the firmware (GAIT_DEFAULT, walk) here through\n"
+    "                       the in-memory transport hal/sim/hal_sim_wire.h (the reference run)\n"
+    "  --steps N            stop after N impacts (default 0: no limit)\n"
+    "  --ticks N            stop after N plant ticks (default 0: no limit)\n"
+    "  --log FILE           one CSV row per tick (biped-sim's columns)\n"
     "  --timeout-mode M     limp | damp | disarm (drive command timeout, 25 ms)\n"
     "  --drop F             drop each reply with probability F (0..1, seeded)\n"
     "  --seed N             seed of --drop (default 1)\n"
     "  --drop-burst T:L     drop every reply in plant ticks T .. T+L-1\n"
     "  --fault T:D:C        at tick T drive D (1 or 2) raises fault code C (1..255)\n"
-    "  --quiet              no summary on stderr\n"
-    "  Plant: each hip joint a rotor J = 0.1 kg m^2 with viscous b = 0.5 N m s/rad\n"
-    "  (J phi'' = tau - b phi'); IMU pitch 0.1 sin(pi t) rad; contact A down, B up.\n";
+    "  --quiet              no table; no summary on stderr\n"
+    "  Initial state: GAIT_DEFAULT's periodic orbit just after an impact (fixed point of the\n"
+    "  restricted Poincare map, gait_zd_analyse), leg A in stance at x = 0.\n"
+    "  The run ends at SIGINT/SIGTERM, --steps or --ticks (on a bus the drives keep answering\n"
+    "  after a fall, the plant frozen; --in-process ends at a fall). Exit 1 if it fell.\n";
 
 typedef struct {
-    const char *ifname;
-    int lockstep;
-    long ticks;
+    const char *ifname, *log_path;
+    int lockstep, in_process, quiet;
+    long ticks, steps;
     drive_timeout_mode_t tmode;
     double drop;
     unsigned long seed;
     long burst_t, burst_len;
     long fault_t;
     int fault_drive, fault_code;
-    int quiet;
 } opts_t;
 
 static volatile sig_atomic_t g_stop;
@@ -58,6 +70,14 @@ static int bad(const char *opt, const char *val)
     return 2;
 }
 
+static int parse_long(const char *v, long *out)
+{
+    char *end = NULL;
+    errno = 0;
+    *out = strtol(v, &end, 10);
+    return errno || end == v || *end || *out < 0;
+}
+
 static int parse(int argc, char **argv, opts_t *o)
 {
     *o = (opts_t){.ifname = "vcan0", .lockstep = 1, .tmode = DRIVE_TIMEOUT_LIMP, .seed = 1, .burst_t = -1, .fault_t = -1};
@@ -65,35 +85,172 @@ static int parse(int argc, char **argv, opts_t *o)
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         char *end = NULL;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { fputs(USAGE, stdout); exit(0); }
-        else if (!strcmp(a, "--lockstep")) o->lockstep = 1;
-        else if (!strcmp(a, "--wall")) o->lockstep = 0;
-        else if (!strcmp(a, "--quiet")) o->quiet = 1;
+        else if (!strcmp(a, "--lockstep")) { o->lockstep = 1; continue; }
+        else if (!strcmp(a, "--wall")) { o->lockstep = 0; continue; }
+        else if (!strcmp(a, "--in-process")) { o->in_process = 1; continue; }
+        else if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
         else if (!v) return bad(a, v);
-        else if (!strcmp(a, "--if")) { if (strlen(v) >= IFNAMSIZ) return bad(a, v); o->ifname = v; i++; }
-        else if (!strcmp(a, "--ticks")) { o->ticks = strtol(v, &end, 10); if (*end || o->ticks < 0) return bad(a, v); i++; }
-        else if (!strcmp(a, "--seed")) { o->seed = strtoul(v, &end, 10); if (*end) return bad(a, v); i++; }
-        else if (!strcmp(a, "--drop")) { o->drop = strtod(v, &end); if (*end || !(o->drop >= 0 && o->drop <= 1)) return bad(a, v); i++; }
+        else if (!strcmp(a, "--if")) { if (strlen(v) >= IFNAMSIZ) return bad(a, v); o->ifname = v; }
+        else if (!strcmp(a, "--log")) o->log_path = v;
+        else if (!strcmp(a, "--ticks")) { if (parse_long(v, &o->ticks)) return bad(a, v); }
+        else if (!strcmp(a, "--steps")) { if (parse_long(v, &o->steps)) return bad(a, v); }
+        else if (!strcmp(a, "--seed")) { o->seed = strtoul(v, &end, 10); if (*end) return bad(a, v); }
+        else if (!strcmp(a, "--drop")) { o->drop = strtod(v, &end); if (*end || !(o->drop >= 0 && o->drop <= 1)) return bad(a, v); }
         else if (!strcmp(a, "--timeout-mode")) {
             if (!strcmp(v, "limp")) o->tmode = DRIVE_TIMEOUT_LIMP;
             else if (!strcmp(v, "damp")) o->tmode = DRIVE_TIMEOUT_DAMP;
             else if (!strcmp(v, "disarm")) o->tmode = DRIVE_TIMEOUT_DISARM;
             else return bad(a, v);
-            i++;
         } else if (!strcmp(a, "--drop-burst")) {
             if (sscanf(v, "%ld:%ld", &o->burst_t, &o->burst_len) != 2 || o->burst_t < 0 || o->burst_len < 0) return bad(a, v);
-            i++;
         } else if (!strcmp(a, "--fault")) {
             if (sscanf(v, "%ld:%d:%d", &o->fault_t, &o->fault_drive, &o->fault_code) != 3 || o->fault_t < 0 ||
                 o->fault_drive < 1 || o->fault_drive > 2 || o->fault_code < 1 || o->fault_code > 255)
                 return bad(a, v);
-            i++;
         } else {
-            fprintf(stderr, "biped-drives: unknown option '%s' (see --help)\n", a);
+            fprintf(stderr, "biped-drives: unknown option '%s' (argument %d; see --help)\n", a, i);
             return 2;
         }
+        i++;
     }
     return 0;
 }
+
+/* ---- the world: plant, report, stop rules --------------------------------------------- */
+
+typedef struct {
+    plant_t plant;
+    sim_report_t rep;
+    long tick;
+    int fell;
+    char stop[160];
+} world_t;
+
+/* GAIT_DEFAULT's orbit just after an impact: q- = (theta1-, b_swing(1), b_torso(1)),
+ * dq- = (1, M (a_M - a_M-1) s', ...) dtheta1- at the Poincare fixed point, then eqs 7-8. */
+static int default_init(const model_params_t *mp, plant_state_t *s0)
+{
+    const gait_fx_t *fx = &GAIT_DEFAULT;
+    gait_t g;
+    memset(&g, 0, sizeof g);
+    g.degree = fx->degree;
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i <= fx->degree; i++) g.alpha_rad[k][i] = ldexp((double)fx->alpha_rad[k][i], -29);
+    g.theta1_plus_rad = ldexp((double)fx->theta1_plus_rad, -29);
+    g.theta1_minus_rad = ldexp((double)fx->theta1_minus_rad, -29);
+    gait_zd_t zd;
+    if (gait_zd_analyse(&g, mp, 400, &zd) != 0 || !zd.ok) {
+        fprintf(stderr, "biped-drives: GAIT_DEFAULT has no periodic orbit (%s)\n", zd.why);
+        return -1;
+    }
+    int M = g.degree;
+    double sdot = 1.0 / (g.theta1_minus_rad - g.theta1_plus_rad), w = zd.dtheta1_minus_rad_s;
+    double qm[3] = {g.theta1_minus_rad, g.alpha_rad[1][M], g.alpha_rad[0][M]};
+    double dqm[3] = {w, M * (g.alpha_rad[1][M] - g.alpha_rad[1][M - 1]) * sdot * w,
+                     M * (g.alpha_rad[0][M] - g.alpha_rad[0][M - 1]) * sdot * w};
+    double imp[2];
+    memset(s0, 0, sizeof *s0);
+    if (model_impact(mp, qm, dqm, s0->q_rad, s0->dq_rad_s, imp) != MODEL_OK) return -1;
+    s0->stance_leg = PLANT_LEG_A;
+    return 0;
+}
+
+static int world_init(world_t *w, const opts_t *o)
+{
+    memset(w, 0, sizeof *w);
+    plant_config_t pc;
+    plant_config_default(&pc);
+    plant_state_t s0;
+    if (default_init(&pc.model, &s0) != 0) return -1;
+    if (plant_init(&w->plant, &pc, &s0) != PLANT_OK) {
+        fprintf(stderr, "biped-drives: %s\n", plant_fall_message(&w->plant));
+        return -1;
+    }
+    char err[300];
+    if (sim_report_open(&w->rep, o->log_path, o->quiet ? NULL : stdout, false, err, sizeof err) != 0) {
+        fprintf(stderr, "biped-drives: %s\n", err);
+        return -1;
+    }
+    sim_report_table_header(&w->rep);
+    return 0;
+}
+
+static void world_row(world_t *w, const double tau[2])
+{
+    sim_tick_info_t ti = {.tick = (uint64_t)w->tick, .t_s = 1e-3 * (double)w->tick, .tau_nm = {tau[0], tau[1]}};
+    sim_report_tick(&w->rep, &w->plant, &ti, NULL);
+}
+
+/* One plant tick with tau held; 1 when the run is over. */
+static int world_step(world_t *w, const opts_t *o, const double tau[2])
+{
+    if (plant_step(&w->plant, CAN_CFG_TICK_US * 1e-6, tau) == PLANT_FALLEN && !w->fell) {
+        w->fell = 1;
+        fprintf(stderr, "biped-drives: tick %ld: the walker fell: %s\n", w->tick, plant_fall_message(&w->plant));
+        /* in-process the run ends; on a bus the drives keep answering (state frozen) */
+        if (o->in_process) snprintf(w->stop, sizeof w->stop, "fall: %.140s", plant_fall_message(&w->plant));
+    }
+    w->tick++;
+    world_row(w, tau);
+    unsigned n = plant_impact_count(&w->plant);
+    if (o->steps > 0 && n >= (unsigned long)o->steps)
+        snprintf(w->stop, sizeof w->stop, "walked %u steps in %.3f s", n, 1e-3 * (double)w->tick);
+    else if (o->ticks > 0 && w->tick >= o->ticks)
+        snprintf(w->stop, sizeof w->stop, "%ld ticks", w->tick);
+    return w->stop[0] != '\0';
+}
+
+static int world_end(world_t *w)
+{
+    if (!w->stop[0]) snprintf(w->stop, sizeof w->stop, "stopped by a signal at tick %ld", w->tick);
+    sim_report_summary(&w->rep, &w->plant, w->stop);
+    char err[300];
+    if (sim_report_close(&w->rep, err, sizeof err) != 0) fprintf(stderr, "biped-drives: %s\n", err);
+    fflush(stdout);
+    return w->fell;
+}
+
+/* ---- the reference run: firmware + in-memory transport ------------------------------------ */
+
+/* The loop of fw_run with fw_tick's HAL calls on the in-memory transport; FW_CMD_WALK as
+ * soon as the firmware is IDLE (as biped-fwcan does). */
+static int run_in_process(world_t *w, const opts_t *o)
+{
+    static fw_t fw;
+    fw_config_t fc = fw_config_default();
+    if (fw_init(&fw, &fc, &GAIT_DEFAULT) != FW_OK) return 1;
+    static hal_sim_wire_t wire;
+    hal_sim_wire_init(&wire, CAN_CFG_TICK_US, 0, NULL);
+    bool on = false, walked = false;
+    double tau[2] = {0, 0};
+    world_row(w, tau);
+    for (int done = 0; !done && !g_stop;) {
+        uint64_t t_us = (uint64_t)w->tick * CAN_CFG_TICK_US;
+        hal_sim_wire_exchange(&wire, &w->plant, t_us, tau);
+        done = world_step(w, o, tau);
+        uint64_t now_us = (uint64_t)w->tick * CAN_CFG_TICK_US;
+        hal_sim_wire_receive(&wire, t_us, now_us);
+        hal_sensors_t sn;
+        hal_sim_wire_sensors(&wire, now_us, &sn);
+        q9_22_t tq[HAL_NLEGS];
+        (void)fw_step(&fw, &sn, now_us, tq);
+        bool want = fw_drives_wanted(&fw);
+        if (want != on && hal_sim_wire_enable(&wire, want, now_us) == HAL_OK) on = want;
+        if (want && on) (void)hal_sim_wire_write(&wire, tq);
+        fw_telemetry_t tel;
+        fw_get_telemetry(&fw, &tel);
+        if (tel.state == FW_STATE_IDLE && !walked) walked = fw_command(&fw, FW_CMD_WALK) == FW_OK;
+    }
+    fw_telemetry_t tel;
+    fw_get_telemetry(&fw, &tel);
+    if (!o->quiet)
+        fprintf(stderr, "biped-drives: in-process: ticks=%ld fw_state=%s fw_fault=%s mode=%s frames=%u\n", w->tick,
+                fw_state_name(tel.state), fw_fault_name(tel.last_fault_code), can_policy_mode_name(wire.pol.mode),
+                wire.frames_on_bus);
+    return world_end(w);
+}
+
+/* ---- the SocketCAN side --------------------------------------------------------------- */
 
 static int open_can(const char *ifname)
 {
@@ -122,20 +279,6 @@ static int open_can(const char *ifname)
     return fd;
 }
 
-typedef struct {
-    double phi_rad[2], dphi_rad_s[2];
-    double t_s;
-} plant_t;
-
-static void plant_step(plant_t *p, const double tau_nm[2], double dt_s)
-{
-    for (int i = 0; i < 2; i++) { /* semi-implicit Euler of J phi'' = tau - b phi' */
-        p->dphi_rad_s[i] += dt_s * (tau_nm[i] - 0.5 * p->dphi_rad_s[i]) / 0.1;
-        p->phi_rad[i] += dt_s * p->dphi_rad_s[i];
-    }
-    p->t_s += dt_s;
-}
-
 static uint32_t g_tx_ok, g_tx_drop, g_tx_err;
 
 static void send_frame(int fd, const can_frame8_t *f)
@@ -148,17 +291,6 @@ static void send_frame(int fd, const can_frame8_t *f)
     else g_tx_err++;
 }
 
-static void send_imu(int fd, const plant_t *p, uint8_t counter)
-{
-    const double pi = 3.14159265358979323846;
-    can_imu_msg_t m = {.pitch_rad = (int32_t)lrint(ldexp(0.1 * sin(pi * p->t_s), 29)),
-                       .pitch_rate_rad_s = (int32_t)lrint(ldexp(0.1 * pi * cos(pi * p->t_s), 26)),
-                       .counter = counter, .status = CAN_IMU_STATUS_CONTACT_A | CAN_IMU_STATUS_CONTACT_VALID};
-    can_frame8_t f;
-    can_imu_pack(&m, &f);
-    send_frame(fd, &f);
-}
-
 static uint64_t mono_us(void)
 {
     struct timespec ts;
@@ -166,81 +298,105 @@ static uint64_t mono_us(void)
     return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
 }
 
+/* splitmix64 -> [0, 1): the --drop draws (same seed = same drops) */
+static double rng01(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return (double)((z ^ (z >> 31)) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+typedef struct {
+    int fd;
+    can_mem_far_t far;
+    uint64_t rng;
+    uint32_t rx, dropped;
+    int got[2];
+} bus_t;
+
+/* Drain the socket: every command gets its reply (unless dropped). */
+static int bus_drain(bus_t *b, world_t *w, const opts_t *o, uint64_t now_us)
+{
+    for (int k = 0; k < 64; k++) {
+        struct can_frame cf;
+        ssize_t n = read(b->fd, &cf, sizeof cf);
+        if (n < 0 && (errno == EAGAIN || errno == EINTR)) return 0;
+        if (n < 0) { fprintf(stderr, "biped-drives: %s: read: %s\n", o->ifname, strerror(errno)); return -1; }
+        if (n != (ssize_t)sizeof cf) continue;
+        b->rx++;
+        can_frame8_t f = {.id = cf.can_id, .dlc = cf.len > 8 ? 8 : cf.len};
+        memcpy(f.data, cf.data, f.dlc);
+        can_frame8_t rep;
+        int i = can_mem_far_on_frame(&b->far, &w->plant, &f, now_us, &rep);
+        if (i < 0) continue;
+        b->got[i] = 1;
+        int drop = (o->burst_t >= 0 && w->tick >= o->burst_t && w->tick < o->burst_t + o->burst_len) ||
+                   (o->drop > 0 && rng01(&b->rng) < o->drop);
+        if (drop) b->dropped++;
+        else send_frame(b->fd, &rep);
+    }
+    return 0;
+}
+
+static int run_can(world_t *w, const opts_t *o)
+{
+    static bus_t b;
+    b.fd = open_can(o->ifname);
+    if (b.fd < 0) return 2;
+    drive_config_t dc[2];
+    for (int i = 0; i < 2; i++) {
+        drive_config_default(&dc[i], i == 0 ? CAN_CFG_ID_DRIVE_A : CAN_CFG_ID_DRIVE_B);
+        dc[i].timeout_mode = o->tmode;
+    }
+    can_mem_far_init(&b.far, dc);
+    b.rng = o->seed;
+    double tau[2] = {0, 0};
+    world_row(w, tau);
+    uint64_t t0 = mono_us();
+    for (int done = 0; !done && !g_stop;) {
+        uint64_t now_us = o->lockstep ? (uint64_t)w->tick * CAN_CFG_TICK_US : mono_us() - t0;
+        uint64_t due = (uint64_t)(w->tick + 1) * CAN_CFG_TICK_US;
+        int timeout_ms = o->lockstep ? 1000 : (now_us >= due ? 0 : (int)((due - now_us + 999) / 1000u));
+        struct pollfd pfd = {.fd = b.fd, .events = POLLIN};
+        int pr = poll(&pfd, 1, timeout_ms);
+        if (pr < 0 && errno != EINTR) { fprintf(stderr, "biped-drives: %s: poll: %s\n", o->ifname, strerror(errno)); break; }
+        uint64_t t_us = o->lockstep ? (uint64_t)w->tick * CAN_CFG_TICK_US : (uint64_t)w->tick * CAN_CFG_TICK_US;
+        if (pr > 0 && bus_drain(&b, w, o, t_us) < 0) break;
+        int step = o->lockstep ? (b.got[0] && b.got[1]) : mono_us() - t0 >= due;
+        if (!step) continue;
+        /* End of a tick: the IMU reports the state the replies reported, then the plant moves. */
+        can_frame8_t imu;
+        can_mem_far_imu(&b.far, &w->plant, &imu);
+        send_frame(b.fd, &imu);
+        if (w->tick == o->fault_t) drive_inject_fault(&b.far.drv[o->fault_drive - 1], (uint8_t)o->fault_code);
+        can_mem_far_torques(&b.far, &w->plant, t_us, CAN_CFG_TICK_US * 1e-6, tau);
+        done = world_step(w, o, tau);
+        b.got[0] = b.got[1] = 0;
+    }
+    const drive_t *d = b.far.drv;
+    if (!o->quiet)
+        fprintf(stderr,
+                "biped-drives: %s: ticks=%ld rx=%u replies_dropped=%u tx=%u tx_dropped=%u tx_err=%u "
+                "A{state=%s fault=%u replies=%u ignored=%u applied=%u timeouts=%u} "
+                "B{state=%s fault=%u replies=%u ignored=%u applied=%u timeouts=%u} steps=%u\n",
+                o->ifname, w->tick, b.rx, b.dropped, g_tx_ok, g_tx_drop, g_tx_err, drive_state_name(d[0].state),
+                d[0].fault, d[0].n_replies, d[0].n_ignored, d[0].n_applied, d[0].n_timeouts, drive_state_name(d[1].state),
+                d[1].fault, d[1].n_replies, d[1].n_ignored, d[1].n_applied, d[1].n_timeouts,
+                plant_impact_count(&w->plant));
+    close(b.fd);
+    int fell = world_end(w);
+    return g_tx_err ? 2 : fell;
+}
+
 int main(int argc, char **argv)
 {
     opts_t o;
     int rc = parse(argc, argv, &o);
     if (rc) return rc;
-    int fd = open_can(o.ifname);
-    if (fd < 0) return 1;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    drive_t drv[2];
-    for (int i = 0; i < 2; i++) {
-        drive_config_t c;
-        drive_config_default(&c, i == 0 ? CAN_CFG_ID_DRIVE_A : CAN_CFG_ID_DRIVE_B);
-        c.timeout_mode = o.tmode;
-        drive_init(&drv[i], &c);
-    }
-    plant_t pl = {{0, 0}, {0, 0}, 0};
-    long tick = 0;
-    uint32_t dropped = 0, rx = 0;
-    int got[2] = {0, 0};
-    uint8_t counter = 0;
-    srand((unsigned)o.seed);
-    uint64_t t0 = mono_us();
-    while (!g_stop && (o.ticks == 0 || tick < o.ticks)) {
-        uint64_t now_us = o.lockstep ? (uint64_t)tick * CAN_CFG_TICK_US : mono_us() - t0;
-        int timeout_ms = o.lockstep ? 1000 : (int)(((uint64_t)(tick + 1) * CAN_CFG_TICK_US - now_us) / 1000u);
-        struct pollfd pfd = {.fd = fd, .events = POLLIN};
-        int pr = poll(&pfd, 1, timeout_ms < 0 ? 0 : timeout_ms);
-        if (pr < 0 && errno != EINTR) { fprintf(stderr, "biped-drives: %s: poll: %s\n", o.ifname, strerror(errno)); break; }
-        for (int k = 0; k < 64 && pr > 0; k++) {
-            struct can_frame cf;
-            ssize_t n = read(fd, &cf, sizeof cf);
-            if (n < 0 && (errno == EAGAIN || errno == EINTR)) break;
-            if (n < 0) { fprintf(stderr, "biped-drives: %s: read: %s\n", o.ifname, strerror(errno)); g_stop = 1; break; }
-            if (n != (ssize_t)sizeof cf) continue;
-            rx++;
-            can_frame8_t f = {.id = cf.can_id, .dlc = cf.len > 8 ? 8 : cf.len};
-            memcpy(f.data, cf.data, f.dlc);
-            for (int i = 0; i < 2; i++) {
-                drive_set_measured(&drv[i], pl.phi_rad[i], pl.dphi_rad_s[i]);
-                can_frame8_t rep;
-                if (!drive_on_frame(&drv[i], &f, now_us, &rep)) continue;
-                got[i] = 1;
-                int drop = (o.burst_t >= 0 && tick >= o.burst_t && tick < o.burst_t + o.burst_len) ||
-                           (o.drop > 0 && (double)rand() / RAND_MAX < o.drop);
-                if (drop) dropped++;
-                else send_frame(fd, &rep);
-            }
-        }
-        now_us = o.lockstep ? (uint64_t)tick * CAN_CFG_TICK_US : mono_us() - t0;
-        int step = o.lockstep ? (got[0] && got[1]) : now_us >= (uint64_t)(tick + 1) * CAN_CFG_TICK_US;
-        if (!step) continue;
-        /* End of a tick: the IMU reports the state the replies reported, then the plant moves. */
-        send_imu(fd, &pl, counter);
-        counter = (uint8_t)((counter + 1u) & 0xFu);
-        if (tick == o.fault_t) drive_inject_fault(&drv[o.fault_drive - 1], (uint8_t)o.fault_code);
-        double tau[2];
-        for (int i = 0; i < 2; i++) {
-            drive_set_measured(&drv[i], pl.phi_rad[i], pl.dphi_rad_s[i]);
-            tau[i] = drive_torque_nm(&drv[i], now_us);
-            drive_step_thermal(&drv[i], CAN_CFG_TICK_US * 1e-6);
-        }
-        plant_step(&pl, tau, CAN_CFG_TICK_US * 1e-6);
-        got[0] = got[1] = 0;
-        tick++;
-    }
-    if (!o.quiet)
-        fprintf(stderr,
-                "biped-drives: %s: ticks=%ld rx=%u replies_dropped=%u tx=%u tx_dropped=%u tx_err=%u "
-                "A{state=%s fault=%u replies=%u ignored=%u applied=%u timeouts=%u} "
-                "B{state=%s fault=%u replies=%u ignored=%u applied=%u timeouts=%u} phi=(%.6f, %.6f)\n",
-                o.ifname, tick, rx, dropped, g_tx_ok, g_tx_drop, g_tx_err, drive_state_name(drv[0].state),
-                drv[0].fault, drv[0].n_replies, drv[0].n_ignored, drv[0].n_applied, drv[0].n_timeouts,
-                drive_state_name(drv[1].state), drv[1].fault, drv[1].n_replies, drv[1].n_ignored, drv[1].n_applied,
-                drv[1].n_timeouts, pl.phi_rad[0], pl.phi_rad[1]);
-    close(fd);
-    return g_tx_err ? 1 : 0;
+    static world_t w;
+    if (world_init(&w, &o) != 0) return 2;
+    return o.in_process ? run_in_process(&w, &o) : run_can(&w, &o);
 }

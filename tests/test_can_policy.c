@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "../hal/socketcan/can_policy.h"
+#include "../firmware/can_policy.h"
 #include "can_config.h"
 
 static can_frame8_t reply(uint8_t drive, uint8_t fault)

@@ -67,7 +67,10 @@ static hal_err_t open_socket(void)
         return HAL_ERR_IO;
     }
     const canid_t m = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG; /* standard data frames only */
-    struct can_filter flt[2] = {{.can_id = CAN_CFG_ID_MASTER, .can_mask = m}, {.can_id = CAN_CFG_ID_IMU, .can_mask = m}};
+    /* replies, IMU, and our own command IDs: only another node's frames can arrive with those
+     * (a socket does not receive its own frames): a spoofed command, counted */
+    struct can_filter flt[4] = {{.can_id = CAN_CFG_ID_MASTER, .can_mask = m}, {.can_id = CAN_CFG_ID_IMU, .can_mask = m},
+                                {.can_id = CAN_CFG_ID_DRIVE_A, .can_mask = m}, {.can_id = CAN_CFG_ID_DRIVE_B, .can_mask = m}};
     can_err_mask_t err = CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_RESTARTED;
     int one = 1;
     struct sockaddr_can addr = {.can_family = AF_CAN, .can_ifindex = (int)idx};
@@ -126,14 +129,7 @@ static void send_tick(void)
     can_policy_tx_t kind = can_policy_next_tx(&g_pol);
     for (unsigned i = 0; i < HAL_NLEGS; i++) {
         can_frame8_t f;
-        uint8_t id = g_pol.cfg.drive_id[i];
-        switch (kind) {
-        case CAN_POLICY_TX_ENTER: can_proto_special_frame(CAN_SPECIAL_ENTER, id, &f); break;
-        case CAN_POLICY_TX_EXIT: can_proto_special_frame(CAN_SPECIAL_EXIT, id, &f); break;
-        case CAN_POLICY_TX_TORQUE: can_proto_torque_frame(&CAN_PROTO_JOINT_RANGES[i], id, g_torque_nm[i], &f); break;
-        case CAN_POLICY_TX_ZERO:
-        default: can_proto_torque_frame(&CAN_PROTO_JOINT_RANGES[i], id, 0, &f); break;
-        }
+        can_policy_tx_frame(&g_pol, kind, i, g_torque_nm[i], &f);
         send_frame(&f);
     }
     g_sent_this_tick = true;
@@ -246,33 +242,10 @@ hal_err_t hal_wait_next_tick(void)
     return rc;
 }
 
-static void fill_channel(hal_channel_t *ch, bool have, q2_29_t a, q5_26_t w, uint64_t rx_us, uint32_t miss_run)
-{
-    uint64_t now = hal_time_now_us();
-    ch->angle_rad = a;
-    ch->rate_rad_s = w;
-    ch->age_us = have && now >= rx_us ? (uint32_t)(now - rx_us > UINT32_MAX ? UINT32_MAX : now - rx_us) : UINT32_MAX;
-    ch->valid = have && miss_run < g_pol.cfg.stale_degrade_ticks;
-}
-
 hal_err_t hal_read_sensors(hal_sensors_t *out)
 {
     if (!out) return HAL_ERR_ARG;
-    memset(out, 0, sizeof *out);
-    for (unsigned i = 0; i < HAL_NLEGS; i++) {
-        const can_reply_t *r = &g_pol.last[i];
-        fill_channel(&out->hip[i], g_pol.have[i], can_proto_pos_to_q2_29(r->p_rad), can_proto_rate_to_q5_26(r->v_rad_s),
-                     g_pol.last_rx_us[i], g_pol.miss_run[i]);
-        out->drive_fault[i] = g_pol.have[i] ? r->fault : 0u;
-    }
-    const can_imu_msg_t *m = &g_pol.imu;
-    uint64_t imu_age = hal_time_now_us() - g_pol.imu_rx_us;
-    fill_channel(&out->imu_pitch, g_pol.have_imu, m->pitch_rad, m->pitch_rate_rad_s, g_pol.imu_rx_us, 0);
-    out->imu_pitch.valid = g_pol.have_imu && !(m->status & CAN_IMU_STATUS_INVALID) &&
-                           imu_age <= (uint64_t)g_pol.cfg.stale_degrade_ticks * g_period_us;
-    out->foot_contact[HAL_LEG_A] = (m->status & CAN_IMU_STATUS_CONTACT_A) != 0;
-    out->foot_contact[HAL_LEG_B] = (m->status & CAN_IMU_STATUS_CONTACT_B) != 0;
-    out->contact_valid = out->imu_pitch.valid && (m->status & CAN_IMU_STATUS_CONTACT_VALID) != 0;
+    can_policy_sensors(&g_pol, hal_time_now_us(), g_period_us, out);
     return HAL_OK;
 }
 

@@ -4,7 +4,7 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "../../hal/socketcan/can_policy.h"
+#include "../../firmware/can_policy.h"
 #include "../../host_sim/drive.h"
 #include "can_config.h"
 

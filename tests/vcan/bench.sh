@@ -1,17 +1,17 @@
 #!/bin/sh
-# bench.sh - bus load per tick from the frames actually sent, and (over vcan, wall clock) command->reply latency
+# bench.sh - bus load per tick from the frames of the firmware walking (2000 ticks, ~3 steps), and (over vcan, wall clock) command->reply latency
 # SPDX-License-Identifier: MIT
 set -u
 BUILD=${BUILD:-build}
 B=$BUILD/host
 cat >"$BUILD/vcan/bench-inner.sh" <<INNER
 cd "$(pwd)"
-candump -L -r 8388608 vcan0 >"$BUILD/vcan/bench.log" 2>/dev/null & c=\$!
+candump -L -r 8388608 vcan0 >/dev/shm/biped-bench.log 2>/dev/null & c=\$!
 sleep 0.2
-$B/biped-drives --ticks 500 --quiet & d=\$!
+$B/biped-drives --ticks 2000 --quiet & d=\$!
 sleep 0.2
-$B/biped-fwcan --lockstep --ticks 500 >/dev/null
-wait \$d; sleep 0.3; kill \$c
+$B/biped-fwcan --lockstep --ticks 0 >/dev/null & f=\$!
+wait \$d; kill \$f; sleep 0.3; kill \$c; cp /dev/shm/biped-bench.log "$BUILD/vcan/bench.log"
 INNER
 sh tests/vcan/vm.sh -- sh "$BUILD/vcan/bench-inner.sh" >/dev/null 2>&1 || { echo "bench: vcan run failed"; exit 0; }
 L=$BUILD/vcan/bench.log

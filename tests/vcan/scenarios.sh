@@ -22,10 +22,10 @@ dump_stop() { sleep 0.2; kill $dump_pid 2>/dev/null; wait $dump_pid 2>/dev/null;
 
 # 1. Nominal exchange: 100 ticks, torques 1.5 / -1.5 N m.
 dump_start nominal
-$B/biped-drives --ticks 100 2>"$T/d1.err" &
+$B/biped-drives --ticks 100 >"$T/d1.tab" 2>"$T/d1.err" &
 dp=$!
 sleep 0.2
-$B/biped-fwcan --lockstep --ticks 100 --torque 1.5,-1.5 >"$T/f1.out" 2>&1
+$B/biped-fwcan --test --lockstep --ticks 100 --torque 1.5,-1.5 >"$T/f1.out" 2>&1
 wait $dp
 dump_stop
 L=$T/nominal.log
@@ -54,10 +54,10 @@ check "nominal: every tick has command, reply(b0=01) and command, reply(b0=02) b
 #    injections land inside the run whatever the machine's speed.)
 candump -L vcan0,123:7FF,00000001:1FFFFFFF >"$T/inject.log" 2>&1 &
 dump_pid=$!
-$B/biped-drives 2>"$T/d2.err" &
+$B/biped-drives >"$T/d2.tab" 2>"$T/d2.err" &
 dp=$!
 sleep 0.2
-$B/biped-fwcan --lockstep --ticks 100000000 >"$T/f2.out" 2>&1 &
+$B/biped-fwcan --test --lockstep --ticks 100000000 >"$T/f2.out" 2>&1 &
 fp=$!
 sleep 0.5
 cansend vcan0 000#0185         # reply ID, DLC 2
@@ -81,15 +81,15 @@ check "inject: drive A ignored the short command; EFF and RTR look-alikes never 
 #    exit motor mode to every drive; a restart does not re-enable; the explicit one does.
 RE=2500; NT=2800  # the re-enable tick lies well after the restart on any machine speed
 dump_start kill
-$B/biped-drives 2>"$T/d3.err" &
+$B/biped-drives >"$T/d3.tab" 2>"$T/d3.err" &
 dp=$!
 sleep 0.2
-$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks $NT --reenable-at $RE --print >"$T/f3.out" 2>&1 &
+$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks $NT --reenable-at $RE --print >"$T/f3.out" 2>&1 &
 fp=$!
 sleep 0.4
 kill -9 $dp; wait $dp 2>/dev/null
 sleep 0.8
-$B/biped-drives 2>"$T/d3b.err" &
+$B/biped-drives >"$T/d3b.tab" 2>"$T/d3b.err" &
 dp=$!
 wait $fp
 kill $dp; wait $dp
@@ -113,26 +113,26 @@ check "kill: the restarted drives applied commands only after the explicit re-en
 check "kill: after the explicit re-enable the host is ok again" '[ "$(kv mode $F)" = ok ]'
 
 # 4. Dropped replies: 5 % survived; a 5-tick burst degrades and recovers; 25 ticks -> safe.
-$B/biped-drives --ticks 1000 --drop 0.05 --seed 7 2>"$T/d4.err" &
+$B/biped-drives --ticks 1000 --drop 0.05 --seed 7 >"$T/d4.tab" 2>"$T/d4.err" &
 dp=$!; sleep 0.2
-$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 1000 >"$T/f4.out" 2>&1; wait $dp
+$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks 1000 >"$T/f4.out" 2>&1; wait $dp
 dropped=$(kv replies_dropped $T/d4.err); missed=$(( $(kv missedA $T/f4.out) + $(kv missedB $T/f4.out) ))
 echo "     drop 5 %: drive dropped $dropped replies, host counted $missed misses"
 check "drop 5 %: no safe state, host misses = drops" '[ "$(kv safe_events $T/f4.out)" = 0 ] && [ $((missed - dropped)) -le 2 ] && [ $((dropped - missed)) -le 2 ] && [ $dropped -gt 20 ]'
-$B/biped-drives --ticks 300 --drop-burst 100:5 2>"$T/d5.err" &
+$B/biped-drives --ticks 300 --drop-burst 100:5 >"$T/d5.tab" 2>"$T/d5.err" &
 dp=$!; sleep 0.2
-$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 300 >"$T/f5.out" 2>&1; wait $dp
+$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks 300 >"$T/f5.out" 2>&1; wait $dp
 check "burst 5 ticks: degraded once, recovered, never safe" '[ "$(kv degrade_events $T/f5.out)" = 1 ] && [ "$(kv safe_events $T/f5.out)" = 0 ] && [ "$(kv mode $T/f5.out)" = ok ]'
-$B/biped-drives --ticks 300 --drop-burst 100:25 2>"$T/d6.err" &
+$B/biped-drives --ticks 300 --drop-burst 100:25 >"$T/d6.tab" 2>"$T/d6.err" &
 dp=$!; sleep 0.2
-$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 300 >"$T/f6.out" 2>&1; wait $dp
+$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks 300 >"$T/f6.out" 2>&1; wait $dp
 check "burst 25 ticks: safe (no reply)" '[ "$(kv mode $T/f6.out)" = safe ] && [ "$(kv cause $T/f6.out)" = no ]'
 
 # 5. A drive fault code -> safe state, exit to every drive.
 dump_start fault
-$B/biped-drives --ticks 200 --fault 50:2:4 2>"$T/d7.err" &
+$B/biped-drives --ticks 200 --fault 50:2:4 >"$T/d7.tab" 2>"$T/d7.err" &
 dp=$!; sleep 0.2
-$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 200 --print >"$T/f7.out" 2>&1; wait $dp
+$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks 200 --print >"$T/f7.out" 2>&1; wait $dp
 dump_stop
 check "fault: code 4 (encoder) from drive B -> safe" '[ "$(kv mode $T/f7.out)" = safe ] && grep -q "cause=drive" $T/f7.out && grep -q "faultB 4" $T/f7.out'
 fault_seen=$(awk '$5 == "mode" && / faultB 4 / {print $2; exit}' $T/f7.out)
@@ -140,9 +140,9 @@ check "fault: safe in the tick the fault code arrives, exit to both drives" \
     '[ -n "$fault_seen" ] && [ "$(first_mode safe $T/f7.out)" = "$fault_seen" ] && [ $(cnt "001#FFFFFFFFFFFFFFFD" $T/fault.log) -ge 1 ] && [ $(cnt "002#FFFFFFFFFFFFFFFD" $T/fault.log) -ge 1 ]'
 
 # 6. Bus-off (an error frame injected below the backend: vcan has no error states).
-$B/biped-drives 2>"$T/d8.err" &
+$B/biped-drives >"$T/d8.tab" 2>"$T/d8.err" &
 dp=$!; sleep 0.2
-$B/biped-fwcan --lockstep --ticks 100000000 >"$T/f8.out" 2>&1 &
+$B/biped-fwcan --test --lockstep --ticks 100000000 >"$T/f8.out" 2>&1 &
 fp=$!; sleep 0.4
 cansend vcan0 20000040#0000000000000000
 sleep 0.3

@@ -48,6 +48,12 @@ can_proto_err_t can_policy_rx(can_policy_t *p, const can_frame8_t *f, uint64_t r
         p->st.rx_imu++;
         return CAN_PROTO_OK;
     }
+    for (unsigned i = 0; i < CAN_POLICY_NDRIVES; i++) {
+        if ((f->id & CAN_PROTO_SFF_MASK) == p->cfg.drive_id[i]) {
+            p->st.spoofed_cmd++; /* another node commands our drive (the host never sees its own) */
+            return CAN_PROTO_EID;
+        }
+    }
     p->st.bad_id++;
     return CAN_PROTO_EID;
 }
@@ -100,12 +106,14 @@ void can_policy_end_tick(can_policy_t *p, uint64_t now_us)
 bool can_policy_set_motor(can_policy_t *p, bool on, uint64_t now_us)
 {
     if (!on) {
+        if (p->want_motor && p->entered) p->off_exit = true;
         p->want_motor = false;
         p->entered = false;
         return true;
     }
     if (p->mode == CAN_POLICY_SAFE) return false;
     if (!p->want_motor) {
+        p->off_exit = false;
         p->want_motor = true;
         p->entered = false;
         p->start_us = now_us;
@@ -131,6 +139,10 @@ can_policy_tx_t can_policy_next_tx(can_policy_t *p)
         p->sent_zero = false;
         return CAN_POLICY_TX_EXIT;
     }
+    if (!p->want_motor && p->off_exit) {
+        p->sent_zero = false;
+        return CAN_POLICY_TX_EXIT;
+    }
     if (!p->want_motor || !p->sent_zero) {
         p->sent_zero = true; /* a zero command before enter (drives that remember) */
         return CAN_POLICY_TX_ZERO;
@@ -140,6 +152,47 @@ can_policy_tx_t can_policy_next_tx(can_policy_t *p)
         return CAN_POLICY_TX_ENTER;
     }
     return p->mode == CAN_POLICY_DEGRADED ? CAN_POLICY_TX_ZERO : CAN_POLICY_TX_TORQUE;
+}
+
+void can_policy_tx_frame(const can_policy_t *p, can_policy_tx_t kind, unsigned i, q9_22_t torque_nm, can_frame8_t *f)
+{
+    uint8_t id = p->cfg.drive_id[i < CAN_POLICY_NDRIVES ? i : 0];
+    const can_ranges_t *r = &CAN_PROTO_JOINT_RANGES[i < CAN_POLICY_NDRIVES ? i : 0];
+    switch (kind) {
+    case CAN_POLICY_TX_ENTER: can_proto_special_frame(CAN_SPECIAL_ENTER, id, f); break;
+    case CAN_POLICY_TX_EXIT: can_proto_special_frame(CAN_SPECIAL_EXIT, id, f); break;
+    case CAN_POLICY_TX_TORQUE: can_proto_torque_frame(r, id, torque_nm, f); break;
+    case CAN_POLICY_TX_ZERO:
+    default: can_proto_torque_frame(r, id, 0, f); break;
+    }
+}
+
+static void fill_channel(hal_channel_t *ch, bool have, q2_29_t a, q5_26_t w, uint64_t now_us, uint64_t rx_us, bool ok)
+{
+    ch->angle_rad = a;
+    ch->rate_rad_s = w;
+    uint64_t age = now_us - rx_us;
+    ch->age_us = have && now_us >= rx_us ? (uint32_t)(age > UINT32_MAX ? UINT32_MAX : age) : UINT32_MAX;
+    ch->valid = have && ok;
+}
+
+void can_policy_sensors(const can_policy_t *p, uint64_t now_us, uint32_t period_us, hal_sensors_t *out)
+{
+    *out = (hal_sensors_t){0};
+    for (unsigned i = 0; i < HAL_NLEGS && i < CAN_POLICY_NDRIVES; i++) {
+        const can_reply_t *r = &p->last[i];
+        fill_channel(&out->hip[i], p->have[i], can_proto_pos_to_q2_29(r->p_rad), can_proto_rate_to_q5_26(r->v_rad_s),
+                     now_us, p->last_rx_us[i], p->miss_run[i] < p->cfg.stale_degrade_ticks);
+        out->drive_fault[i] = p->have[i] ? r->fault : 0u;
+    }
+    const can_imu_msg_t *m = &p->imu;
+    uint64_t imu_age = now_us - p->imu_rx_us;
+    bool imu_ok = !(m->status & CAN_IMU_STATUS_INVALID) && now_us >= p->imu_rx_us &&
+                  imu_age <= (uint64_t)p->cfg.stale_degrade_ticks * period_us;
+    fill_channel(&out->imu_pitch, p->have_imu, m->pitch_rad, m->pitch_rate_rad_s, now_us, p->imu_rx_us, imu_ok);
+    out->foot_contact[HAL_LEG_A] = (m->status & CAN_IMU_STATUS_CONTACT_A) != 0;
+    out->foot_contact[HAL_LEG_B] = (m->status & CAN_IMU_STATUS_CONTACT_B) != 0;
+    out->contact_valid = out->imu_pitch.valid && (m->status & CAN_IMU_STATUS_CONTACT_VALID) != 0;
 }
 
 const char *can_policy_mode_name(can_policy_mode_t m)

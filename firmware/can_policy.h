@@ -6,6 +6,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "../hal/hal.h"
 #include "can_imu.h"
 #include "can_proto.h"
 
@@ -23,6 +24,11 @@
  *    until can_policy_reenable() (an explicit operator action).
  * The IMU frame's loss is handled the same way for its value (stale, age) but it only
  * invalidates the reading; the torque policy follows the drives.
+ * A disable (can_policy_set_motor false) after motor mode was entered sends exit motor
+ * mode to every drive each tick (the drives keep answering, so readings stay fresh).
+ *
+ * Pure and integer-only (it lives in firmware/ so the MCU, hal/socketcan and the
+ * in-process transport hal/sim/hal_sim_wire.c all run the same policy).
  */
 typedef enum { CAN_POLICY_OK = 0, CAN_POLICY_DEGRADED = 1, CAN_POLICY_SAFE = 2 } can_policy_mode_t;
 typedef enum {
@@ -48,6 +54,7 @@ typedef struct {
 typedef struct {
     uint32_t rx_frames, rx_replies, rx_imu;
     uint32_t bad_dlc, bad_id, bad_drive, bad_crc, imu_repeat, err_frames;
+    uint32_t spoofed_cmd; /* a frame with one of our drives' command IDs from another node */
     uint32_t missed[CAN_POLICY_NDRIVES], imu_missed;
     uint32_t tx_frames, tx_dropped; /* dropped: ENOBUFS / EAGAIN, never retried */
     uint32_t degrade_events, safe_events;
@@ -60,6 +67,7 @@ typedef struct {
     bool want_motor;     /* the firmware asked for motor mode */
     bool entered;        /* enter has been sent since want_motor */
     bool sent_zero;      /* a zero command has gone out since the last exit/enable */
+    bool off_exit;       /* disabled after motor mode: poll with exit motor mode */
     bool have[CAN_POLICY_NDRIVES], fresh[CAN_POLICY_NDRIVES];
     can_reply_t last[CAN_POLICY_NDRIVES];
     uint64_t last_rx_us[CAN_POLICY_NDRIVES];
@@ -100,6 +108,15 @@ void can_policy_reenable(can_policy_t *p, uint64_t now_us);
 
 /* What goes to every drive this tick (the same kind for all drives), and note it. */
 can_policy_tx_t can_policy_next_tx(can_policy_t *p);
+
+/* The frame for drive i (0, 1) of a tick of the given kind; torque_nm used by TORQUE. */
+void can_policy_tx_frame(const can_policy_t *p, can_policy_tx_t kind, unsigned i, q9_22_t torque_nm, can_frame8_t *f);
+
+/* hal.h's sensor view at now_us (the tick period decides the IMU's staleness): hips
+ * from the newest replies (valid while fewer than stale_degrade_ticks misses in a row),
+ * age = now - receive time; IMU pitch and contacts from the IMU frame (valid while its
+ * status says so and it is at most stale_degrade_ticks periods old); drive fault codes. */
+void can_policy_sensors(const can_policy_t *p, uint64_t now_us, uint32_t period_us, hal_sensors_t *out);
 
 const char *can_policy_mode_name(can_policy_mode_t m);
 const char *can_policy_cause_name(can_policy_cause_t c);

@@ -1,0 +1,132 @@
+#!/bin/sh
+# walk.sh - the firmware walks over a real vcan0 against the real plant (run by check_vcan.sh, inside vm.sh)
+# SPDX-License-Identifier: MIT
+# biped-drives (plant, drive stand-ins, IMU node) and biped-fwcan (firmware, GAIT_DEFAULT),
+# both lockstep. Checks: 20 steps with a per-step table byte-identical to the in-process
+# transport's (biped-drives --in-process, hal/sim/hal_sim_wire.c); candump counts, order and
+# torque decodes; killed drives; injected frames; drops; a drive fault. Exit 0 = all pass.
+set -u
+B=${BUILD:-build}/host
+T=$(mktemp -d /tmp/biped-walk.XXXXXX)
+fails=0
+ok() { echo "ok   - $*"; }
+no() { echo "FAIL - $*"; fails=$((fails + 1)); }
+check() { d=$1; shift; if eval "$@"; then ok "$d"; else no "$d  [$*]"; fi; }
+kv() { sed -n "s/.*[ {]$1=\([^ }]*\).*/\1/p" "$2" | tail -n 1; }
+cnt() { grep -c "$1" "$2"; }
+# captures go to a tmpfs (the guest's /dev/shm): over 9p candump cannot keep up and drops frames
+D=$T; [ -d /dev/shm ] && [ -w /dev/shm ] && D=$(mktemp -d /dev/shm/biped-walk.XXXXXX)
+dump_start() { candump -L -r 8388608 vcan0 >"$D/$1.log" 2>"$T/$1.cderr" & dump_pid=$!; sleep 0.2; }
+dump_stop() { sleep 0.2; kill $dump_pid 2>/dev/null; wait $dump_pid 2>/dev/null; }
+# drives ARGS... (name first): biped-drives in the background, table to $T/NAME.tab
+drives() { n=$1; shift; $B/biped-drives "$@" >"$T/$n.tab" 2>"$T/$n.err" & dp=$!; sleep 0.2; }
+fwcan() { n=$1; shift; $B/biped-fwcan --lockstep --ticks 0 "$@" >"$T/$n.out" 2>&1 & fp=$!; }
+stop_fw() { kill -TERM $fp 2>/dev/null; wait $fp; }
+# first tick whose --print line has field $1 = $2
+first() { awk -v k="$1" -v v="$2" '{for (i = 1; i < NF; i++) if ($i == k && $(i+1) == v) {print $2; f=1; exit}} END {if (!f) print -99999}' "$3"; }
+
+# (a) + (b): 20 steps, table identical to the in-process run; the capture.
+dump_start walk
+drives walk --steps 20
+fwcan fw_walk --print
+wait $dp; stop_fw
+dump_stop
+$B/biped-drives --in-process --steps 20 >"$T/mem.tab" 2>"$T/mem.err"
+L=$D/walk.log
+check "walk: 20 steps over vcan" 'grep -q "^end: walked 20 steps" $T/walk.tab'
+check "walk: per-step table byte-identical to the in-process transport" 'cmp $T/walk.tab $T/mem.tab'
+check "walk: firmware still walking, no fault, policy ok" \
+    '[ "$(kv fw_fault $T/fw_walk.out)" = none ] && grep -q " fw walk " $T/fw_walk.out && [ "$(kv missedA $T/fw_walk.out)" = 0 ]'
+ticks=$(kv ticks $T/walk.err)
+# Per plant tick (frames up to each IMU frame): one frame to each drive, one reply each
+# (b0 naming it, after its command), then the IMU frame; nothing else.
+seq=$(cut -d" " -f3 $L | cut -c1-6 | awk '
+    /^001#/ {c1 = NR; n1c++} /^002#/ {c2 = NR; n2c++}
+    /^000#01/ {r1 = NR; n1++} /^000#02/ {r2 = NR; n2++}
+    /^080#/ {if (n1c == 1 && n2c == 1 && n1 == 1 && n2 == 1 && r1 > c1 && r2 > c2) ok++; else bad++
+             c1 = c2 = r1 = r2 = n1 = n2 = n1c = n2c = 0}
+    END {print ok + 0, bad + 0}')
+echo "     walk: $ticks plant ticks; ticks in the expected order, others: $seq"
+check "walk: every tick is command A, reply A, command B, reply B, IMU ($ticks ticks)" '[ "$seq" = "$ticks 0" ]'
+check "walk: frame counts: $ticks IMU, 2 x $ticks replies" '[ $(cnt " 080#" $L) = $ticks ] && [ $(cnt " 000#" $L) = $((2 * ticks)) ]'
+# Decode the torque commands back: the command of host loop k follows the (k+1)-th IMU
+# frame; t = raw * 130 / 4095 - 65; the logged uA/uB (fw telemetry) within one LSB + rounding.
+awk '$1 == "tick" {for (i = 1; i < NF; i++) {if ($i == "uA") a = $(i+1); if ($i == "uB") b = $(i+1); if ($i == "fw") s = $(i+1)}
+     if (s == "walk") print $2, a, b}' $T/fw_walk.out >"$T/logged.txt"
+dec=$(cut -d" " -f3 $L | awk -v LOG="$T/logged.txt" '
+    BEGIN {while ((getline line < LOG) > 0) {split(line, f, " "); ua[f[1]] = f[2]; ub[f[1]] = f[3]}
+           for (i = 0; i < 16; i++) hx[sprintf("%X", i)] = i}
+    /^080#/ {n++; next}
+    /^00[12]#/ {d = substr($0, 5); if (d ~ /^FFFFFFFFFFFFFF/) next
+        raw = hx[substr(d, 14, 1)] * 256 + hx[substr(d, 15, 1)] * 16 + hx[substr(d, 16, 1)]
+        t = raw * 130 / 4095 - 65; k = n - 1
+        want = substr($0, 1, 3) == "001" ? ua[k] : ub[k]
+        if (want == "" || k % 97) next
+        m++; e = t - want; if (e < 0) e = -e; if (e <= 130 / 4095 + 1e-4) good++; else printf "tick %d %s: frame %.4f logged %s\n", k, substr($0, 1, 3), t, want > "/dev/stderr"}
+    END {print good + 0, m + 0}')
+echo "     walk: decoded torque commands matching the logged torques: $dec (every 97th tick)"
+check "walk: sampled torque commands decode to the logged torques within 1 LSB" 'set -- $dec; [ $2 -gt 100 ] && [ $1 = $2 ]'
+
+# (c) the drives die mid-walk: the firmware's supervisor and the policy; exit; restart.
+dump_start kill
+drives k1
+fwcan fw_kill --print --lockstep-timeout-ms 30
+sleep 2; kill -9 $dp; wait $dp 2>/dev/null
+sleep 1
+drives k2
+sleep 1
+kill $dp; wait $dp; stop_fw
+dump_stop
+F=$T/fw_kill.out
+walk_t=$(first fw walk $F); fault_t=$(first fw fault $F); deg_t=$(first mode degraded $F); safe_t=$(first mode safe $F)
+last_fresh=$(awk -v d="$fault_t" '$1 == "tick" && $2 < d && / ageA 1000 / {t = $2} END {print t + 0}' $F)
+echo "     kill: walking from tick $walk_t, last fresh reply $last_fresh, firmware fault $fault_t, policy degraded $deg_t, safe $safe_t"
+check "kill: the drives died while walking" '[ $walk_t -ge 0 ] && [ $last_fresh -gt $walk_t ]'
+check "kill: firmware fault (sensor_invalid) within 3 ticks of the last reply, with the policy's degrade" \
+    '[ "$(kv fw_fault $F)" = sensor_invalid ] && [ $((fault_t - last_fresh)) -ge 1 ] && [ $((fault_t - last_fresh)) -le 3 ] && [ $deg_t = $fault_t ]'
+check "kill: policy safe within 20 ms (<= 21 ticks) of the last reply" '[ $((safe_t - last_fresh)) -le 21 ] && [ $((safe_t - last_fresh)) -ge 3 ]'
+check "kill: exit motor mode to both drives" '[ $(cnt "001#FFFFFFFFFFFFFFFD" $D/kill.log) -ge 1 ] && [ $(cnt "002#FFFFFFFFFFFFFFFD" $D/kill.log) -ge 1 ]'
+check "kill: the restarted drives answered but applied nothing, stayed at rest; host still safe" \
+    'grep -q "A{state=REST fault=0 replies=[1-9][0-9]* ignored=0 applied=0 " $T/k2.err && grep -q "B{state=REST fault=0 replies=[1-9][0-9]* ignored=0 applied=0 " $T/k2.err && [ "$(kv mode $F)" = safe ] && [ "$(kv fw_state $F)" = fault ]'
+
+# (d) + (e) injected frames during a walk with 1 % of the replies dropped: counted,
+# ignored, 20 steps, no fault.
+drives inj --steps 20 --drop 0.01 --seed 3
+fwcan fw_inj --lockstep-timeout-ms 30
+sleep 2
+cansend vcan0 000#0185                 # reply ID, wrong DLC
+cansend vcan0 000#05851E7AD8AA2800     # reply naming drive 5
+cansend vcan0 123#1122334455667788     # unknown ID (kernel filter)
+cansend vcan0 001#7FFF7FF0000007FF     # spoofed zero-torque command to drive A
+wait $dp; stop_fw
+echo "     drop 1 %: $(kv replies_dropped $T/inj.err) replies dropped, host missed A $(kv missedA $T/fw_inj.out) B $(kv missedB $T/fw_inj.out)"
+check "inject + drop 1 %: still 20 steps, no firmware fault, never safe" \
+    'grep -q "^end: walked 20 steps" $T/inj.tab && [ "$(kv fw_fault $T/fw_inj.out)" = none ] && [ "$(kv safe_events $T/fw_inj.out)" = 0 ] && [ $(kv replies_dropped $T/inj.err) -gt 100 ]'
+check "inject: host counted 1 bad DLC, 1 wrong drive, 1 spoofed command, no unknown ID" \
+    '[ "$(kv bad_dlc $T/fw_inj.out)" = 1 ] && [ "$(kv bad_drive $T/fw_inj.out)" = 1 ] && [ "$(kv spoofed $T/fw_inj.out)" = 1 ] && [ "$(kv bad_id $T/fw_inj.out)" = 0 ]'
+drives burst --ticks 2500 --drop-burst 2000:25
+fwcan fw_burst --lockstep-timeout-ms 30
+wait $dp; stop_fw
+check "burst 25 ticks: firmware fault, policy safe (no reply), drives at rest" \
+    '[ "$(kv fw_fault $T/fw_burst.out)" = sensor_invalid ] && [ "$(kv mode $T/fw_burst.out)" = safe ] && [ "$(kv cause $T/fw_burst.out)" = no ] && grep -q "A{state=REST" $T/burst.err'
+
+# (f) a drive reports a fault code mid-walk.
+dump_start fault
+drives flt --ticks 2500 --fault 2000:2:2
+fwcan fw_flt --print --lockstep-timeout-ms 30
+wait $dp; stop_fw
+dump_stop
+F=$T/fw_flt.out
+seen=$(awk '$1 == "tick" && / faultB 2 / {print $2; exit}' $F)
+check "fault: code 2 from drive B: policy safe and firmware fault (drive) in the tick it arrives" \
+    '[ -n "$seen" ] && [ "$(first mode safe $F)" = $seen ] && [ "$(first fw fault $F)" = $seen ] && [ "$(kv fw_fault $F)" = drive ] && [ "$(kv cause $F)" = drive ]'
+check "fault: exit motor mode to both drives, drive A at rest" \
+    '[ $(cnt "001#FFFFFFFFFFFFFFFD" $D/fault.log) -ge 1 ] && [ $(cnt "002#FFFFFFFFFFFFFFFD" $D/fault.log) -ge 1 ] && grep -q "A{state=REST" $T/flt.err'
+
+if [ $fails -ne 0 ]; then
+    echo "walk: $fails failed; logs in $T"
+    for f in "$T"/*.err "$T"/*.out; do echo "== $f"; tail -n 2 "$f"; done
+    exit 1
+fi
+rm -rf "$T"; [ "$D" = "$T" ] || rm -rf "$D"
+echo "walk: all passed"
