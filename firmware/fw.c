@@ -80,6 +80,31 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
     return FW_OK;
 }
 
+/* a * b (formats fa, fb) against c (format fc) within 0.1 % of c; c > 0. */
+static bool product_matches(int32_t a, unsigned fa, int32_t b, unsigned fb, int32_t c, unsigned fc)
+{
+    int64_t ab = ctl_round_shift64((int64_t)a * (int64_t)b, fa + fb - fc); /* |a b| < 2^62 */
+    int64_t d = ab - (int64_t)c;
+    return (d < 0 ? -d : d) * 1000 <= (int64_t)c;
+}
+
+fw_err_t fw_set_model_params(fw_t *fw, const model_fx_params_t *m)
+{
+    if (fw == NULL || m == NULL) return FW_ENULL;
+    if (fw->tel.state == FW_STATE_WALK) return FW_ESTATE;
+    if (m->d11 <= 0 || m->d12c <= 0 || m->d13c <= 0 || m->d22 <= 0 || m->d33 <= 0) return FW_EMODEL;
+    if (m->g1c <= 0 || m->g2c <= 0 || m->g3c <= 0) return FW_EMODEL;
+    if (m->p0 <= 0 || m->p12 <= 0 || m->p13 <= 0 || (int64_t)m->p0 <= (int64_t)m->p12 + (int64_t)m->p13)
+        return FW_EMODEL; /* det D = p0 - p12 c12^2 - p13 c13^2 > 0 at c12 = c13 = 1 */
+    if (!product_matches(m->inv_d22, 27u, m->d22, 25u, FX_ONE_Q1_30, 30u) ||
+        !product_matches(m->inv_d33, 27u, m->d33, 25u, FX_ONE_Q1_30, 30u) ||
+        !product_matches(m->r12, 27u, m->d22, 25u, m->d12c, 25u) ||
+        !product_matches(m->r13, 27u, m->d33, 25u, m->d13c, 25u))
+        return FW_EMODEL;
+    fw->model = *m;
+    return FW_OK;
+}
+
 static void latch_fault(fw_t *fw, uint32_t code, uint64_t now_us)
 {
     fw->tel.state = FW_STATE_FAULT;

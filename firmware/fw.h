@@ -35,7 +35,8 @@ typedef enum {
                           ds_dtheta1 not 1 / (theta1_minus - theta1_plus) within 0.1 % */
     FW_ESTATE = -10,   /* a command not valid in the current state */
     FW_ECMD = -11,     /* unknown command */
-    FW_EHAL = -12      /* a HAL call failed (fw_run: hal_wait_next_tick error) */
+    FW_EHAL = -12,     /* a HAL call failed (fw_run: hal_wait_next_tick error) */
+    FW_EMODEL = -13    /* fw_set_model_params: parameters not physical or not consistent */
 } fw_err_t;
 
 typedef enum { FW_CTL_HZD = 0, FW_CTL_CTC = 1 } fw_ctl_t;
@@ -112,6 +113,13 @@ fw_err_t fw_gait_validate(const gait_fx_t *gait);
 /* Validate and copy cfg and gait into fw (model parameters: MODEL_FX_PARAMS_DEFAULT),
  * state INIT, counters zero. On error fw is left in state FAULT with no cause. */
 fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait);
+
+/* Replace the model parameters (default MODEL_FX_PARAMS_DEFAULT; e.g. another g, made on
+ * the host by model_fx_params_from). Checked: every inertia and gravity term > 0, det D > 0
+ * in its worst configuration (p0 > p12 + p13), inv_d22, inv_d33, r12, r13 consistent with
+ * d22, d33, d12c, d13c within 0.1 %. FW_ENULL, FW_EMODEL, FW_ESTATE while WALK (never
+ * mid-walk); nothing changes on an error. */
+fw_err_t fw_set_model_params(fw_t *fw, const model_fx_params_t *params);
 
 /*
  * One control step: sensors in, torques out (N m, indexed by HAL_LEG_*). Pure and

@@ -49,6 +49,19 @@ static void relabel(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *s
     est->s = ctl_phase(gait, est->q_rad[0]);
 }
 
+/* Swap now: the swing foot's switch closed while the stance foot's opened in the same tick
+ * (both switches say the legs exchanged support: a rigid impact lifts the old stance foot at
+ * once), or the swing switch has read closed for debounce_ticks (e.g. a switch that reads the
+ * landing late); either needs s >= swap_phase_min. The mid-stance graze (stance foot still
+ * down, s ~ 0.5) and a single noisy reading (stance foot still down) wait for the debounce. */
+static bool landed(const fw_est_t *est, const hal_sensors_t *sn, uint32_t debounce_ticks,
+                   q1_30_t swap_phase_min)
+{
+    if (est->s < swap_phase_min) return false;
+    bool exchanged = sn->foot_contact[1 - est->stance_leg] && !sn->foot_contact[est->stance_leg];
+    return exchanged || est->contact_ticks >= debounce_ticks;
+}
+
 bool fw_est_update(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *sensors,
                    uint32_t debounce_ticks, q1_30_t swap_phase_min)
 {
@@ -59,7 +72,7 @@ bool fw_est_update(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *se
     } else {
         est->contact_ticks = 0;
     }
-    if (est->contact_ticks < debounce_ticks || est->s < swap_phase_min) return false;
+    if (!landed(est, sensors, debounce_ticks, swap_phase_min)) return false;
     /* the swing foot has landed: it becomes the stance leg (the impact relabelling) */
     est->stance_leg = sw;
     est->contact_ticks = 0;

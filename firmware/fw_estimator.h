@@ -28,10 +28,17 @@ int32_t fw_est_pick_stance(const hal_sensors_t *sensors);
 
 /*
  * theta1 = theta3 - phi_st, theta2 = theta3 - phi_sw (wrapped to [-pi, pi)), rates
- * likewise (docs/controller.md, Sensing). Then the swap rule: when the swing foot's
- * contact switch has read true for debounce_ticks consecutive ticks AND s >= swap_phase_min,
- * the legs swap roles and q, dq, s are recomputed with the new labels. Returns true on
- * a swap. Sensors must have been checked valid by the caller.
+ * likewise (docs/controller.md, Sensing). Then the swap rule (docs/firmware.md), which
+ * needs s >= swap_phase_min and either
+ *   - the two switches agree that support changed: swing foot's closed AND stance foot's
+ *     open in this tick (a landing: the rigid impact lifts the old stance foot at once):
+ *     swap on this first tick; or
+ *   - the swing foot's switch has read true for debounce_ticks consecutive ticks (the
+ *     fallback when the stance foot's switch stays closed).
+ * On a swap the legs exchange roles and q, dq, s are recomputed with the new labels.
+ * Returns true on a swap. Sensors must have been checked valid by the caller. (fw_step's
+ * IDLE path starts from fw_est_pick_stance, whose stance foot is never the only open one,
+ * so with debounce_ticks = UINT32_MAX it never swaps.)
  */
 bool fw_est_update(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *sensors,
                    uint32_t debounce_ticks, q1_30_t swap_phase_min);

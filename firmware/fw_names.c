@@ -37,6 +37,7 @@ const char *fw_strerror(fw_err_t e)
     case FW_ESTATE: return "command not valid in the current state";
     case FW_ECMD: return "unknown command";
     case FW_EHAL: return "a HAL call failed";
+    case FW_EMODEL: return "model parameters inconsistent or not physical";
     }
     return "unknown firmware error";
 }

@@ -32,7 +32,11 @@ static const char USAGE[] =
     "  --dt H            RK4 step in s (default 1e-4)\n"
     "  --adaptive        Dormand-Prince 5(4) instead of RK4 (--rtol, --atol; default 1e-10, 1e-12)\n"
     "  --tick US         control period in us (default 1000)\n"
-    "  --debounce N      firmware contact debounce in ticks (default 2, fw_config_default)\n"
+    "  --tick-sync M     contact (default): a tick in which the swing foot lands ends at the\n"
+    "                    touchdown and the 1 ms grid restarts there (on an MCU: the contact\n"
+    "                    switch's interrupt restarts SysTick); free: a fixed grid (plain SysTick)\n"
+    "  --debounce N      firmware contact debounce in ticks (default 2, fw_config_default); a\n"
+    "                    landing seen by both switches (swing closed, stance open) swaps at once\n"
     "  --perturb F       scale the initial pre-impact velocity by (1 + F), F in [-0.5, 0.5]\n"
     "  --orbit-from K    the orbit line's max step-to-step change counts from step K (default 101,\n"
     "                    or N/2 + 1 when N < 200)\n"
@@ -48,7 +52,9 @@ static const char USAGE[] =
     "  --quiet           no table, no summary, no progress (errors and the fall message still\n"
     "                    go to stderr)\n"
     "  --help            this text\n"
-    "\n"
+    "\n";
+
+static const char USAGE2[] =
     "CSV columns (one row per tick, tick 0 first): t_s tick stance_leg(A|B) step th1_rad th2_rad\n"
     "  th3_rad dth1_rad_s dth2_rad_s dth3_rad_s u1_nm u2_nm tau_a_nm tau_b_nm stance_x_m foot_x_m\n"
     "  foot_z_m hip_z_m energy_j, then the firmware's: ctl_s ctl_y1 ctl_y2 ctl_dy1 ctl_dy2 ctl_mode\n"
@@ -56,7 +62,9 @@ static const char USAGE[] =
     "  (A|B, the firmware's belief) ctl_u1_nm ctl_u2_nm ctl_compute_us (HAL time: 0 in lockstep).\n"
     "  Model labels: 1 stance, 2 swing, 3 torso. Full table: docs/simulator.md.\n"
     "Table: step, impact time, step length, period, speed (length/period), peak |u1| |u2| N m,\n"
-    "  impact kinetic-energy loss J, min foot clearance mm outside the mid-stance graze zone,\n"
+    "  impact kinetic-energy loss J, min swing-foot clearance mm for s in [0.1, 0.4] U [0.6, 0.9]\n"
+    "  (the gait tool's definition: away from lift-off, landing and the mid-stance graze;\n"
+    "  s from the plant's theta1, sampled per tick, window edges interpolated),\n"
     "  grazes, firmware faults in the step, impact validity.\n"
     "Exit: 0 all requested steps walked (or the duration ran out with --steps 0) with no firmware\n"
     "  fault, 1 a fall, a firmware fault or steps not reached, 2 bad arguments.\n";
@@ -66,6 +74,7 @@ typedef struct {
     const char *gait_name, *log_path;
     bool quiet, events, bench, impact_given, theta1d_given, duration_given;
     double g_m_s2, perturb;
+    double th1_plus_rad, th1_minus_rad; /* the gait's, for the clearance column's phase */
     uint32_t orbit_from;
 } opts_t;
 
@@ -153,6 +162,8 @@ static int option(const char *a, const char *val, opts_t *o)
         if ((rc = num(a, val, 1e-16, 1e-2, &v)) == 0) s->plant.atol = v;
     } else if (strcmp(a, "--tick") == 0) {
         if ((rc = whole(a, val, 100, 100000, &v)) == 0) o->w.tick_us = (uint32_t)v;
+    } else if (strcmp(a, "--tick-sync") == 0) {
+        if ((rc = choice(a, val, "contact", "free", &c)) == 0) s->tick_sync = c ? HAL_SIM_TICK_FREE : HAL_SIM_TICK_CONTACT;
     } else if (strcmp(a, "--debounce") == 0) {
         if ((rc = whole(a, val, 1, 100, &v)) == 0) o->w.fw.contact_debounce_ticks = (uint32_t)v;
     } else if (strcmp(a, "--perturb") == 0) {
@@ -186,6 +197,7 @@ static int parse(int argc, char **argv, opts_t *o)
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             fputs(USAGE, stdout);
+            fputs(USAGE2, stdout);
             return 1;
         }
         if (flag(a, o)) continue;
@@ -211,6 +223,7 @@ static int setup(opts_t *o, sim_gait_t *gait)
         return 2;
     }
     o->w.gait = gait->fx;
+    o->th1_plus_rad = gait->g.theta1_plus_rad, o->th1_minus_rad = gait->g.theta1_minus_rad;
     plant_config_t *pc = &o->w.sim.plant;
     if (gait->is_book && !o->impact_given) pc->rule = PLANT_RULE_THETA; /* the book gait is defined with it */
     if (!o->theta1d_given) pc->theta1d_rad = gait->g.theta1_minus_rad;
@@ -242,6 +255,12 @@ static void print_end(const opts_t *o, const sim_walk_t *w, double wall_s)
         printf("firmware: state %s, %u stance swaps, %u saturated ticks, last fault %s, %u HAL errors\n",
                fw_state_name(t.state), (unsigned)t.stance_swaps, (unsigned)t.saturated_ticks,
                fw_fault_name(t.last_fault_code), (unsigned)t.hal_errors);
+    if (!o->quiet && o->w.sim.tick_sync == HAL_SIM_TICK_CONTACT) {
+        uint32_t synced = 0, missed = 0;
+        hal_sim_sync_stats(&synced, &missed);
+        printf("tick: touchdown-synchronous, %u ticks ended at a touchdown, %u landings inside an ordinary tick\n",
+               (unsigned)synced, (unsigned)missed);
+    }
     if (o->bench)
         printf("bench: %.3f simulated s in %.3f wall s: %.1f sim-s/wall-s (RK4 h = %g s%s, tick %u us); "
                "fw_tick wall time mean %.2f us, max %.1f us over %llu calls\n",
@@ -307,6 +326,7 @@ static int run(opts_t *o)
     }
     uint32_t n = o->w.sim.max_steps;
     rep.orbit_from_step = o->orbit_from > 0 ? o->orbit_from : (n >= 200 || n == 0) ? 101u : n / 2u + 1u;
+    sim_report_set_phase(&rep, o->th1_plus_rad, o->th1_minus_rad);
     sim_report_table_header(&rep);
     double wall0 = wall_now_s();
     sim_walk_log(w, &rep, true); /* tick 0 */

@@ -88,6 +88,44 @@ static void csv_row(sim_report_t *r, const plant_t *p, const sim_tick_info_t *ti
     r->rows++;
 }
 
+void sim_report_set_phase(sim_report_t *r, double th1_plus, double th1_minus)
+{
+    r->clr_phase_set = th1_minus > th1_plus;
+    r->clr_th1_plus_rad = th1_plus;
+    r->clr_th1_minus_rad = th1_minus;
+    sim_report_clearance_reset(r);
+}
+
+void sim_report_clearance_reset(sim_report_t *r)
+{
+    r->clr_min_m = (double)INFINITY;
+    r->clr_have_prev = false;
+}
+
+static bool in_window(double s) { return (s >= 0.1 && s <= 0.4) || (s >= 0.6 && s <= 0.9); }
+
+void sim_report_clearance_sample(sim_report_t *r, double s, double z)
+{
+    static const double EDGE[4] = {0.1, 0.4, 0.6, 0.9};
+    if (in_window(s) && z < r->clr_min_m) r->clr_min_m = z;
+    for (int i = 0; r->clr_have_prev && i < 4; i++) {
+        double a = r->clr_prev_s - EDGE[i], b = s - EDGE[i];
+        if (!((a < 0.0 && b > 0.0) || (a > 0.0 && b < 0.0))) continue; /* edge strictly between */
+        double ze = r->clr_prev_z_m + (z - r->clr_prev_z_m) * a / (a - b);
+        if (ze < r->clr_min_m) r->clr_min_m = ze;
+    }
+    r->clr_prev_s = s, r->clr_prev_z_m = z, r->clr_have_prev = true;
+}
+
+static void clearance_tick(sim_report_t *r, const plant_t *p)
+{
+    if (!r->clr_phase_set) return;
+    double xz[2];
+    plant_swing_foot(p, xz);
+    double s = (p->s.q_rad[0] - r->clr_th1_plus_rad) / (r->clr_th1_minus_rad - r->clr_th1_plus_rad);
+    sim_report_clearance_sample(r, s, xz[1]);
+}
+
 static void table_row(sim_report_t *r, const plant_t *p, const plant_impact_t *im, const sim_tick_info_t *ti)
 {
     if (im->step == 1) {
@@ -97,7 +135,8 @@ static void table_row(sim_report_t *r, const plant_t *p, const plant_impact_t *i
     uint32_t faults = ti->faults_total - r->faults_at_step_start;
     r->faults_at_step_start = ti->faults_total;
     if (r->out == NULL) return;
-    double clear_mm = isfinite(im->min_clearance_m) ? 1e3 * im->min_clearance_m : (double)NAN;
+    double clr_m = r->clr_phase_set ? r->clr_min_m : im->min_clearance_m;
+    double clear_mm = isfinite(clr_m) ? 1e3 * clr_m : (double)NAN;
     fprintf(r->out, "%4u %9.4f %7.4f %7.4f %7.4f %7.2f %7.2f %8.3f %9.2f %6u %6u %s", (unsigned)im->step, im->t_s,
             im->step_length_m, im->period_s, im->period_s > 0.0 ? im->step_length_m / im->period_s : 0.0,
             im->peak_u_nm[0], im->peak_u_nm[1], im->ke_minus_j - im->ke_plus_j, clear_mm, (unsigned)im->grazes,
@@ -159,11 +198,13 @@ void sim_report_tick(sim_report_t *r, const plant_t *p, const sim_tick_info_t *t
         const plant_impact_t *im = plant_impact_get(p, r->impacts_seen);
         if (im != NULL) table_row(r, p, im, ti);
         if (im != NULL) orbit_note(r, im);
+        sim_report_clearance_reset(r);
         uint32_t k = r->impacts_seen + 1;
         if (r->progress != NULL && r->progress_every > 0 && k % r->progress_every == 0 && im != NULL)
             fprintf(r->progress, "biped-sim: step %u of %u at t = %.3f s\n", (unsigned)k, (unsigned)r->steps_target,
                     im->t_s);
     }
+    clearance_tick(r, p); /* after the rows: this tick's state belongs to the new step */
     r->t_last_s = ti->t_s;
 }
 

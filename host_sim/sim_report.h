@@ -57,6 +57,16 @@ typedef struct {
     double orbit_max_change, prev_dth1_minus;
 #define SIM_REPORT_LAST 10
     double last_dth1[SIM_REPORT_LAST], last_period_s[SIM_REPORT_LAST], last_len_m[SIM_REPORT_LAST];
+    /* the table's clearance column (sim_report_set_phase): min swing-foot height over the
+     * step for the phase s in [0.1, 0.4] U [0.6, 0.9], the gait tool's definition
+     * (host_sim/gait_zd.c): away from lift-off (s = 0), landing (s = 1) and the mid-stance
+     * graze (s ~ 0.5). s = (theta1 - theta1+) / (theta1- - theta1+) of the plant's state,
+     * sampled at every tick, window edges crossed between two ticks linearly interpolated.
+     * Without a phase set, the plant's own figure (outside the graze zone |x| <= graze_x). */
+    bool clr_phase_set;
+    double clr_th1_plus_rad, clr_th1_minus_rad;
+    double clr_min_m, clr_prev_s, clr_prev_z_m;
+    bool clr_have_prev;
     uint32_t impacts_seen, events_seen, faults_at_step_start;
     uint64_t rows;
     double t_first_impact_s, x_first_impact_m;
@@ -68,6 +78,14 @@ void sim_ctl_cols_clear(sim_ctl_cols_t *c);
 /* Open the CSV (path may be NULL: no log) and write its header. out = NULL: quiet.
  * Returns 0, or -1 with a message (naming the path and the system error) in err. */
 int sim_report_open(sim_report_t *r, const char *csv_path, FILE *out, bool events, char *err, unsigned err_len);
+
+/* Use the gait's phase for the clearance column (theta1_minus > theta1_plus). */
+void sim_report_set_phase(sim_report_t *r, double theta1_plus_rad, double theta1_minus_rad);
+
+/* One clearance sample (phase s, swing-foot height z): updates clr_min_m. Exposed for tests. */
+void sim_report_clearance_sample(sim_report_t *r, double s, double z_m);
+/* Start a new step's clearance (after an impact). */
+void sim_report_clearance_reset(sim_report_t *r);
 
 /* Print the table header (nothing when quiet). */
 void sim_report_table_header(sim_report_t *r);

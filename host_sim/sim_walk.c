@@ -18,6 +18,7 @@ void sim_walk_cfg_default(sim_walk_cfg_t *c)
     memset(c, 0, sizeof *c);
     hal_sim_config_default(&c->sim);
     c->tick_us = 1000u;
+    c->sim.tick_sync = HAL_SIM_TICK_CONTACT; /* biped-sim's default: the period-one orbit (docs/walking.md) */
     c->fw = fw_config_default();
     c->gait = GAIT_DEFAULT;
     c->fw_model = c->sim.plant.model;
@@ -119,9 +120,16 @@ int sim_walk_start(sim_walk_t *w, const sim_walk_cfg_t *cfg, char *err, size_t e
         snprintf(err, errlen, "fw_init: %s", fw_strerror(fe));
         return -1;
     }
-    if (cfg->fw_model_set && model_fx_params_from(&cfg->fw_model, &w->fw.model) != MODEL_FX_OK) {
-        snprintf(err, errlen, "the model parameters cannot be represented in the firmware's formats");
-        return -1;
+    if (cfg->fw_model_set) {
+        model_fx_params_t mp;
+        if (model_fx_params_from(&cfg->fw_model, &mp) != MODEL_FX_OK) {
+            snprintf(err, errlen, "the model parameters cannot be represented in the firmware's formats");
+            return -1;
+        }
+        if ((fe = fw_set_model_params(&w->fw, &mp)) != FW_OK) {
+            snprintf(err, errlen, "fw_set_model_params: %s", fw_strerror(fe));
+            return -1;
+        }
     }
     timed_tick(w); /* tick 0: INIT -> IDLE */
     w->walk_cmd_ok = fw_command(&w->fw, FW_CMD_WALK) == FW_OK;

@@ -107,7 +107,8 @@ static void first_swap(hal_sim_contact_t sw, uint64_t *impact_tick, uint64_t *sw
 
 /* Theta rule: the book gait's swing foot is below the ground from s ~ 0.77 on. The switch
  * model that follows the rule (AUTO = IMPACT here) closes only at the rule's impact, so the
- * firmware swaps at the impact tick + (debounce - 1) = +1, never before. The height switch
+ * firmware swaps on the first tick that sees it (the old stance foot's switch opens in that
+ * same tick), never before. The height switch
  * (the old model) makes it swap before the impact: the bug this fixes. */
 static void test_theta_rule_contact_switch_follows_the_impact(void **st)
 {
@@ -116,7 +117,7 @@ static void test_theta_rule_contact_switch_follows_the_impact(void **st)
     double s = 0.0;
     first_swap(HAL_SIM_CONTACT_AUTO, &imp, &swp, &s);
     assert_true(imp > 1000 && imp < 1200); /* the book gait's first step lasts ~1.1 s */
-    assert_int_equal(swp, imp + 1u);
+    assert_int_equal(swp, imp); /* both switches agree (new stance closed, old open): at once */
     first_swap(HAL_SIM_CONTACT_HEIGHT, &imp, &swp, &s);
     print_message("height switch: firmware swap at tick %llu, s = %.3f; plant impact at tick %llu\n",
                   (unsigned long long)swp, s, (unsigned long long)imp);

@@ -26,9 +26,15 @@ static struct {
     inj_drive_t drv[MAX_INJ];
     inj_deadline_t dl[MAX_INJ];
     unsigned n_sens, n_drv, n_dl;
-    plant_t plant;
+    plant_t plants[2];  /* the plant and, with TICK_CONTACT, a trial copy (see advance_tick) */
+    plant_t *p;         /* the current one */
     uint32_t period_us;
     uint64_t tick;
+    uint64_t time_us;   /* hal_time_now_us: tick * period (FREE), floor of t_s in us (CONTACT) */
+    double t_s;         /* time of the current tick: grid_t0_s + grid_k * period */
+    double grid_t0_s;   /* the tick grid's origin: 0, or the last touchdown (CONTACT) */
+    uint64_t grid_k;
+    uint32_t synced, sync_missed;
     hal_sim_stop_t stop;
     char stop_text[240];
     double tau_cmd_nm[HAL_NLEGS], tau_applied_nm[HAL_NLEGS];
@@ -66,6 +72,8 @@ static const char *config_error(const hal_sim_config_t *c)
     if (c->contact_switch != HAL_SIM_CONTACT_AUTO && c->contact_switch != HAL_SIM_CONTACT_HEIGHT &&
         c->contact_switch != HAL_SIM_CONTACT_IMPACT)
         return "contact switch model must be AUTO, HEIGHT or IMPACT";
+    if (c->tick_sync != HAL_SIM_TICK_FREE && c->tick_sync != HAL_SIM_TICK_CONTACT)
+        return "tick sync must be FREE or CONTACT";
     if (!(c->drive_limit_nm >= 0.0 && c->drive_limit_nm < 500.0)) return "drive limit must be in [0, 500) N m";
     return NULL;
 }
@@ -172,10 +180,23 @@ static bool swing_switch_by_height(void)
     return S.cfg.plant.rule == PLANT_RULE_CONTACT;
 }
 
+/* HEIGHT model: closed at height <= threshold, except a foot at or above the ground that
+ * moves up: it is leaving the ground (right after an impact the old stance foot is at
+ * z = -z- >= 0 and lifts off at v_z+ > 0; a switch reads open then, docs/simulator.md).
+ * Below the ground (z < 0, after a graze) the foot presses into it: closed. */
+static bool swing_switch_closed(double z_m)
+{
+    if (z_m > S.cfg.contact_threshold_m) return false;
+    if (z_m < 0.0) return true;
+    const plant_state_t *s = &S.p->s;
+    double vz = S.cfg.plant.model.r_m * (sin(s->q_rad[1]) * s->dq_rad_s[1] - sin(s->q_rad[0]) * s->dq_rad_s[0]);
+    return !(vz > 0.0); /* z = r (cos t1 - cos t2): dz/dt = r (-sin t1 dt1 + sin t2 dt2) */
+}
+
 /* Take the snapshot of tick S.tick; dt_us is the time since the previous one. */
 static void sample(uint64_t dt_us)
 {
-    const plant_state_t *s = &S.plant.s;
+    const plant_state_t *s = &S.p->s;
     int st = s->stance_leg;
     double leg_rad[2], leg_rate[2];
     leg_rad[st] = s->q_rad[0], leg_rate[st] = s->dq_rad_s[0];
@@ -202,9 +223,9 @@ static void sample(uint64_t dt_us)
     m = sensor_mode(HAL_SIM_CH_CONTACT);
     if (m == HAL_SIM_SENSOR_OK) {
         double xz[2];
-        plant_swing_foot(&S.plant, xz);
+        plant_swing_foot(S.p, xz);
         S.snap.foot_contact[st] = true;
-        S.snap.foot_contact[1 - st] = swing_switch_by_height() && xz[1] <= S.cfg.contact_threshold_m;
+        S.snap.foot_contact[1 - st] = swing_switch_by_height() && swing_switch_closed(xz[1]);
         S.snap.contact_valid = true;
     } else if (m == HAL_SIM_SENSOR_INVALID) {
         S.snap.contact_valid = false;
@@ -230,14 +251,19 @@ hal_err_t hal_init(uint32_t tick_period_us)
         S.configured = true;
     }
     S.initialised = false;
+    S.p = &S.plants[0];
     plant_state_t s0 = S.cfg.init;
     s0.t_s = 0.0;
-    if (plant_init(&S.plant, &S.cfg.plant, &s0) != PLANT_OK) {
-        snprintf(S.err, sizeof S.err, "hal_sim: %.140s", plant_fall_message(&S.plant));
+    if (plant_init(S.p, &S.cfg.plant, &s0) != PLANT_OK) {
+        snprintf(S.err, sizeof S.err, "hal_sim: %.140s", plant_fall_message(S.p));
         return HAL_ERR_ARG;
     }
     S.period_us = tick_period_us;
     S.tick = 0;
+    S.time_us = 0;
+    S.t_s = S.grid_t0_s = 0.0;
+    S.grid_k = 0;
+    S.synced = S.sync_missed = 0;
     S.stop = HAL_SIM_RUNNING;
     S.stop_text[0] = '\0';
     S.enabled = false;
@@ -252,7 +278,7 @@ hal_err_t hal_init(uint32_t tick_period_us)
     return HAL_OK;
 }
 
-uint64_t hal_time_now_us(void) { return S.initialised ? S.tick * S.period_us : 0; }
+uint64_t hal_time_now_us(void) { return S.initialised ? S.time_us : 0; }
 
 /* The torque each drive produces over the tick starting at S.tick. */
 static void applied_torque(double tau[HAL_NLEGS])
@@ -269,8 +295,8 @@ static void applied_torque(double tau[HAL_NLEGS])
 
 static void check_stop(void)
 {
-    const plant_t *p = &S.plant;
-    double t_s = (double)S.tick * (double)S.period_us * 1e-6;
+    const plant_t *p = S.p;
+    double t_s = S.t_s;
     uint32_t n = plant_impact_count(p);
     if (plant_fall(p) != PLANT_FALL_NONE) {
         S.stop = HAL_SIM_FELL;
@@ -287,13 +313,87 @@ static void check_stop(void)
 /* Sleep to the wall-clock deadline of tick S.tick; true when more than a period late. */
 static bool pace(void)
 {
-    uint64_t ns = (uint64_t)S.wall0.tv_nsec + S.tick * (uint64_t)S.period_us * 1000u;
+    uint64_t ns = (uint64_t)S.wall0.tv_nsec + S.time_us * 1000u;
     struct timespec target = {S.wall0.tv_sec + (time_t)(ns / 1000000000u), (long)(ns % 1000000000u)}, now;
     for (int i = 0; i < 100 && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &target, NULL) == EINTR; i++) {
     }
     clock_gettime(CLOCK_MONOTONIC, &now);
     double late_s = (double)(now.tv_sec - target.tv_sec) + 1e-9 * (double)(now.tv_nsec - target.tv_nsec);
     return late_s > 1e-6 * (double)S.period_us;
+}
+
+/* Could the swing foot land (contact rule) or theta1 reach theta1d (theta rule) within
+ * dt_s? Conservative: 5 mm (1 mrad) plus three times the distance covered at the current
+ * rate; a landing it misses is counted (sync_missed) and simply not synchronised. */
+static bool impact_possible(double dt_s)
+{
+    const plant_state_t *s = &S.p->s;
+    if (S.cfg.plant.rule == PLANT_RULE_THETA) {
+        double gap = S.cfg.plant.theta1d_rad - s->q_rad[0];
+        return gap <= 1e-3 + 3.0 * fmax(0.0, s->dq_rad_s[0]) * dt_s;
+    }
+    double xz[2];
+    plant_swing_foot(S.p, xz);
+    double r = S.cfg.plant.model.r_m;
+    double vz = r * (sin(s->q_rad[1]) * s->dq_rad_s[1] - sin(s->q_rad[0]) * s->dq_rad_s[0]);
+    return xz[0] > 0.0 && xz[1] <= 0.005 + 3.0 * fmax(0.0, -vz) * dt_s;
+}
+
+/* TICK_CONTACT: try the tick on the trial copy; if it lands, run the real plant only to
+ * the located touchdown (+ SYNC_PAST_S, so that the re-integration with its own substeps
+ * surely crosses) and return that length; else adopt the trial. */
+#define SYNC_PAST_S 1e-9
+static double sync_step(double dt_s)
+{
+    plant_t *trial = (S.p == &S.plants[0]) ? &S.plants[1] : &S.plants[0];
+    *trial = *S.p;
+    uint32_t n0 = plant_impact_count(S.p);
+    (void)plant_step(trial, dt_s, S.tau_applied_nm);
+    const plant_impact_t *im = plant_impact_count(trial) > n0 ? plant_impact_get(trial, n0) : NULL;
+    double d1 = im != NULL ? im->t_s - S.p->s.t_s + SYNC_PAST_S : dt_s;
+    if (im == NULL || !(d1 > 0.0 && d1 < dt_s)) {
+        S.p = trial; /* no landing inside (or at its very end): the trial is the tick */
+        return dt_s;
+    }
+    (void)plant_step(S.p, d1, S.tau_applied_nm);
+    if (plant_impact_count(S.p) > n0) {
+        /* the new step's statistics start at its touchdown: the SYNC_PAST_S tail (the held
+         * torque for 1 ns in the new roles, a numerical margin) is not a torque peak */
+        S.p->step_peak_u_nm[0] = S.p->step_peak_u_nm[1] = 0.0;
+        return d1;
+    }
+    if (plant_fall(S.p) != PLANT_FALL_NONE) return d1;
+    (void)plant_step(S.p, dt_s - d1, S.tau_applied_nm); /* not re-found: an ordinary tick */
+    return dt_s;
+}
+
+/* Integrate one tick with the torques in force; advance the clock. */
+static void advance_tick(void)
+{
+    double dt_s = (double)S.period_us * 1e-6;
+    applied_torque(S.tau_applied_nm);
+    uint32_t n0 = plant_impact_count(S.p);
+    bool try_sync = S.cfg.tick_sync == HAL_SIM_TICK_CONTACT && impact_possible(dt_s);
+    double len_s = dt_s;
+    if (try_sync) len_s = sync_step(dt_s);
+    else (void)plant_step(S.p, dt_s, S.tau_applied_nm);
+    S.tick++;
+    if (S.cfg.tick_sync != HAL_SIM_TICK_CONTACT) {
+        S.time_us = S.tick * S.period_us;
+        S.t_s = (double)S.time_us * 1e-6;
+        return;
+    }
+    if (len_s < dt_s) { /* ended at the touchdown: the grid restarts there */
+        S.grid_t0_s = S.p->s.t_s;
+        S.grid_k = 0;
+        if (S.synced < UINT32_MAX) S.synced++;
+    } else {
+        S.grid_k++;
+        if (plant_impact_count(S.p) > n0 && S.sync_missed < UINT32_MAX) S.sync_missed++;
+    }
+    S.t_s = S.grid_t0_s + (double)S.grid_k * dt_s;
+    uint64_t us = (uint64_t)floor(S.t_s * 1e6 + 1e-6); /* +1e-6 us: 0.999999.. ticks is 1 */
+    S.time_us = us > S.time_us ? us : S.time_us;        /* never back */
 }
 
 hal_err_t hal_wait_next_tick(void)
@@ -308,16 +408,13 @@ hal_err_t hal_wait_next_tick(void)
             late = true;
         }
     }
-    double dt_s = (double)S.period_us * 1e-6;
-    uint64_t done = 0;
+    uint64_t done = 0, t0_us = S.time_us;
     while (done < n && S.stop == HAL_SIM_RUNNING) {
-        applied_torque(S.tau_applied_nm);
-        (void)plant_step(&S.plant, dt_s, S.tau_applied_nm);
-        S.tick++;
+        advance_tick();
         done++;
         check_stop();
     }
-    sample(done * S.period_us);
+    sample(S.time_us - t0_us);
     if (S.cfg.realtime && pace()) late = true;
     if (S.stop != HAL_SIM_RUNNING) return HAL_ERR_STOP;
     return late ? HAL_ERR_TIMEOUT : HAL_OK;
@@ -356,13 +453,19 @@ void hal_report_fault(const hal_fault_t *fault)
 
 /* ---- state of the run -------------------------------------------------------------- */
 
-const plant_t *hal_sim_plant(void) { return &S.plant; }
+const plant_t *hal_sim_plant(void) { return S.p != NULL ? S.p : &S.plants[0]; }
 uint64_t hal_sim_tick(void) { return S.tick; }
 uint32_t hal_sim_tick_period_us(void) { return S.period_us; }
 hal_sim_stop_t hal_sim_stop_reason(void) { return S.stop; }
 const char *hal_sim_stop_text(void) { return S.stop_text; }
 bool hal_sim_drives_enabled(void) { return S.enabled; }
 uint32_t hal_sim_fault_count(void) { return S.n_faults; }
+
+void hal_sim_sync_stats(uint32_t *synced, uint32_t *missed)
+{
+    if (synced != NULL) *synced = S.synced;
+    if (missed != NULL) *missed = S.sync_missed;
+}
 
 void hal_sim_applied_torque(double tau_nm[HAL_NLEGS]) { memcpy(tau_nm, S.tau_applied_nm, sizeof S.tau_applied_nm); }
 void hal_sim_commanded_torque(double tau_nm[HAL_NLEGS]) { memcpy(tau_nm, S.tau_cmd_nm, sizeof S.tau_cmd_nm); }

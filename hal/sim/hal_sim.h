@@ -17,7 +17,9 @@
  * firmware fault log and restarts the plant from c.init at t = 0.
  *
  * Ticks: tick 0 is hal_init (t = 0); each hal_wait_next_tick() integrates the plant by
- * one period with the torques in force and makes tick n+1 (t = (n+1) * period). The
+ * one period with the torques in force and makes tick n+1 (t = (n+1) * period; with
+ * tick_sync CONTACT a tick ends early at a touchdown and the grid restarts there, and
+ * hal_time_now_us is the real time floored to 1 us). The
  * sensor snapshot returned by hal_read_sensors() is taken at each tick. Full rules in
  * docs/simulator.md. Not thread-safe; one simulated robot per process.
  */
@@ -52,6 +54,15 @@ typedef enum {
                                    below the ground before theta1d without touching anything) */
 } hal_sim_contact_t;
 
+/* The tick grid (docs/simulator.md, "Touchdown-synchronous tick"). */
+typedef enum {
+    HAL_SIM_TICK_FREE = 0,   /* fixed period: tick n at n * period (a plain SysTick loop) */
+    HAL_SIM_TICK_CONTACT = 1 /* a tick in which the swing foot lands ends at the plant's located
+                                touchdown instant and the grid restarts there (on an MCU: the
+                                contact switch's interrupt restarts SysTick, hal/mcu/tick_sync.c);
+                                that tick is shorter than the period, once per step */
+} hal_sim_tick_t;
+
 typedef struct {
     plant_config_t plant;        /* model parameters, impact rule, integrator, fall limits */
     plant_state_t init;          /* initial state (t_s is ignored: the run starts at 0) */
@@ -66,6 +77,7 @@ typedef struct {
     uint64_t seed;               /* noise generator seed (same seed = same run) */
     double drive_limit_nm;       /* each drive clamps |tau| to this (0 = no clamp) */
     bool realtime;               /* also pace ticks to the wall clock */
+    hal_sim_tick_t tick_sync;    /* FREE (default) or CONTACT */
 } hal_sim_config_t;
 
 /* The "book" gait's fixed-point pre-impact state (model-notes.md, g0 = 9.8 figures). */
@@ -74,7 +86,8 @@ typedef struct {
 
 /* Defaults: plant_config_default, init = the impact map applied to the book gait's
  * pre-impact state (so the run starts just after a landing), leg A in stance at x = 0,
- * no step or time limit, contact switch AUTO with a 0 m threshold, no noise, seed 1, no clamp. */
+ * no step or time limit, contact switch AUTO with a 0 m threshold, no noise, seed 1, no clamp,
+ * tick FREE. */
 void hal_sim_config_default(hal_sim_config_t *c);
 
 /* Check and store c; clears injected faults. HAL_ERR_ARG (text: hal_sim_error_text) on a
@@ -102,6 +115,9 @@ void hal_sim_applied_torque(double tau_nm[HAL_NLEGS]);
 /* Torque per physical leg last commanded through hal_write_torques (N m). */
 void hal_sim_commanded_torque(double tau_nm[HAL_NLEGS]);
 bool hal_sim_drives_enabled(void);
+/* TICK_CONTACT: ticks ended at a touchdown, and landings that happened inside an ordinary
+ * tick (the look-ahead did not try them; 0 expected). Either pointer may be NULL. */
+void hal_sim_sync_stats(uint32_t *synced, uint32_t *missed);
 
 /* Faults the firmware reported via hal_report_fault (ring of 256, oldest overwritten). */
 #define HAL_SIM_FAULT_LOG 256
