@@ -88,4 +88,38 @@ bool ctl_saturate(q9_22_t u_nm[2], q9_22_t u_max_nm);
 int64_t ctl_round_shift64(int64_t x, unsigned n);
 int32_t ctl_div_round_sat(int64_t num, int64_t den);
 
+/* ---- the fast fused law (ctl_fast.c): what fw_step runs every tick ---- */
+
+/* Everything of gait, model and gains the law needs, precomputed once (ctl_prepare) so a
+ * tick does no per-gait arithmetic: the Bezier weights already differenced and scaled by
+ * s' (so the sums give b_k, h_k = -b_k' s' and -b_k'' s'^2 directly). */
+typedef struct {
+    int32_t degree;                                   /* M; 0 when the gait is invalid */
+    q2_29_t w0_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* alpha_i: weights of B_{i,M} */
+    q5_26_t w1_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* -M (alpha_{i+1} - alpha_i) s': of B_{i,M-1} */
+    q9_22_t w2_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* -M (M-1) (2nd difference) s'^2: of B_{i,M-2} */
+    q2_29_t theta1_plus_rad;
+    q5_26_t ds_dtheta1_per_rad;
+    model_fx_params_t model;
+    ctl_gains_t gains;
+    bool bad;                                         /* a weight saturated: the law returns ENUMERIC */
+} ctl_prep_t;
+
+/* sin and cos of theta1..3 (Q1.30) and, by the angle-difference identities, of
+ * theta1 - theta2 and theta1 - theta3 (error <= 2 x 2 x FX_TRIG_MAX_ERR_LSB + 1/2 LSB). */
+typedef struct {
+    q1_30_t s1, c1, s2, c2, s3, c3;
+    q1_30_t s12, c12, s13, c13;
+} ctl_trig_t;
+
+void ctl_prepare(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *prep);
+void ctl_trig(const q2_29_t q_rad[3], ctl_trig_t *trig);
+
+/* The HZD law (coriolis true) or CTC (false) in one pass: D^-1 B and D^-1 bias share the
+ * cofactors, one reciprocal of det D and one of det Lg Lf h (normalised 32-bit divide plus
+ * a Newton step, relative error < 4e-9), the Bezier basis shared by both outputs.
+ * Same outputs, error codes and accuracy bounds as ctl_hzd / ctl_ctc. */
+ctl_err_t ctl_law_fast(const ctl_prep_t *prep, bool coriolis, const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3],
+                       const ctl_trig_t *trig, ctl_out_t *out);
+
 #endif /* CTL_H */

@@ -103,16 +103,28 @@ ctl_err_t ctl_linearise(const gait_fx_t *gait, const model_fx_params_t *model, c
     return CTL_OK;
 }
 
+/* Both laws run the fused one-pass version (ctl_fast.c); ctl_linearise above is the
+ * step-by-step form through model_fx_solve, for a bias computed elsewhere. */
+static ctl_err_t law(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains, bool coriolis,
+                     const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out)
+{
+    ctl_prep_t prep;
+    ctl_prepare(gait, model, gains, &prep);
+    ctl_trig_t t;
+    ctl_trig(q_rad, &t);
+    return ctl_law_fast(&prep, coriolis, q_rad, dq_rad_s, &t, out);
+}
+
 ctl_err_t ctl_hzd(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
                   const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out)
 {
-    q9_22_t bias_nm[3];
-    if (model_fx_bias(model, q_rad, dq_rad_s, bias_nm) != MODEL_FX_OK) { /* C dq + G, eqs (4)-(5) */
-        out->u_nm[0] = 0;
-        out->u_nm[1] = 0;
-        return CTL_ENUMERIC;
-    }
-    return ctl_linearise(gait, model, gains, q_rad, dq_rad_s, bias_nm, out);
+    return law(gait, model, gains, true, q_rad, dq_rad_s, out);
+}
+
+ctl_err_t ctl_ctc(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                  const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out)
+{
+    return law(gait, model, gains, false, q_rad, dq_rad_s, out);
 }
 
 bool ctl_saturate(q9_22_t u_nm[2], q9_22_t u_max_nm)

@@ -68,6 +68,7 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
     fw->model = MODEL_FX_PARAMS_DEFAULT;
     fw->gains.kp_per_s2 = cfg->kp_per_s2;
     fw->gains.kd_per_s = cfg->kd_per_s;
+    ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep);
     fw_est_init(&fw->est, HAL_LEG_A);
     fw->last_now_us = 0;
     fw->have_last_now = false;
@@ -107,12 +108,12 @@ static uint32_t walk_step(fw_t *fw, const hal_sensors_t *sn, q9_22_t torque_nm[H
 {
     (void)fw_est_update(&fw->est, &fw->gait, sn, fw->cfg.contact_debounce_ticks, fw->cfg.swap_phase_min);
     copy_estimate(fw);
-    uint32_t f = fw_sup_check_fall(&fw->cfg, fw->est.q_rad);
+    ctl_trig_t trig; /* once per tick: the fall check and the law share it */
+    ctl_trig(fw->est.q_rad, &trig);
+    uint32_t f = fw_sup_check_fall_cos(&fw->cfg, fw->est.q_rad, trig.c1);
     if (f != FW_FAULT_NONE) return f;
     ctl_out_t out;
-    ctl_err_t e = (fw->cfg.controller == FW_CTL_CTC)
-                      ? ctl_ctc(&fw->gait, &fw->model, &fw->gains, fw->est.q_rad, fw->est.dq_rad_s, &out)
-                      : ctl_hzd(&fw->gait, &fw->model, &fw->gains, fw->est.q_rad, fw->est.dq_rad_s, &out);
+    ctl_err_t e = ctl_law_fast(&fw->prep, fw->cfg.controller != FW_CTL_CTC, fw->est.q_rad, fw->est.dq_rad_s, &trig, &out);
     for (int k = 0; k < 2; k++) {
         fw->tel.y_rad[k] = out.y_rad[k];
         fw->tel.dy_rad_s[k] = out.dy_rad_s[k];

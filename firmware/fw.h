@@ -92,6 +92,7 @@ typedef struct {
     gait_fx_t gait;
     model_fx_params_t model;
     ctl_gains_t gains;
+    ctl_prep_t prep;       /* gait, model, gains as the per-tick law wants them (fw_init) */
     fw_est_t est;
     fw_telemetry_t tel;
     uint64_t last_now_us;

@@ -2,6 +2,8 @@
 /* SPDX-License-Identifier: MIT */
 #include "fw_supervisor.h"
 
+#include <stddef.h>
+
 static bool angle_ok(q2_29_t a) { return a >= -FX_PI_Q2_29 && a < FX_PI_Q2_29; }
 
 static uint32_t check_channel(const hal_channel_t *c, uint64_t stale_us)
@@ -42,13 +44,19 @@ uint32_t fw_sup_check_time(fw_t *fw, uint64_t now_us)
     return f;
 }
 
-uint32_t fw_sup_check_fall(const fw_config_t *cfg, const q2_29_t q_rad[3])
+uint32_t fw_sup_check_fall_cos(const fw_config_t *cfg, const q2_29_t q_rad[3], q1_30_t cos_theta1)
 {
     if (fx_abs(q_rad[2]) > cfg->pitch_limit_rad) return FW_FAULT_FALL_PITCH;
     /* hip height r cos(theta1) below ratio * r */
-    q1_30_t c = fx_cos(fx_convert(q_rad[0], 29u, 28u));
-    if (c < cfg->hip_height_min_ratio) return FW_FAULT_FALL_HEIGHT;
+    if (cos_theta1 < cfg->hip_height_min_ratio) return FW_FAULT_FALL_HEIGHT;
     return FW_FAULT_NONE;
+}
+
+uint32_t fw_sup_check_fall(const fw_config_t *cfg, const q2_29_t q_rad[3])
+{
+    q1_30_t c = 0;
+    fx_sincos_q2_29(q_rad[0], NULL, &c);
+    return fw_sup_check_fall_cos(cfg, q_rad, c);
 }
 
 uint32_t fw_sup_check_torque(fw_t *fw, bool saturated)
