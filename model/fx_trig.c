@@ -1,43 +1,59 @@
-/* fx_trig.c - angle wrapping and sin/cos in fixed point: quadrant reduction in 64 bits plus Taylor polynomials */
+/* fx_trig.c - angle wrapping and sin/cos in fixed point: reduction in 64 bits, quarter-wave table, angle addition */
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
 #include "fx.h"
 
 /*
- * Method (no floating point, no division, 32x32->64 multiplies only):
- *  1. k = round(x * 2/pi) from a Q3.28 copy of x; k is in [-5, 5].
- *  2. r = x - k pi/2 in 64 bits with 59 fraction bits (pi/2 rounded to 2^-60): exact
- *     apart from that rounding (<= 5 * 2^-60 rad). |r| <= pi/4 (+ 2^-26 when k is
- *     off by one right at a boundary, which the polynomials tolerate). Angles in
- *     Q3.28, Q2.29 and differences of two Q2.29 angles all enter this core exactly.
- *  3. r rounded to Q0.31 (error <= 2^-32 rad), z = r^2 in Q0.31.
- *  4. sin r = r - r z P(z), P = 1/6 - z/120 + z^2/5040 - z^3/362880 + z^4/39916800;
- *     1 - cos r = z Q(z), Q = 1/2 - z/24 + z^2/720 - z^3/40320 + z^4/3628800 - z^5/479001600.
- *     Truncation error at |r| = pi/4: sin 1.5e-11, cos 6e-13 (next Taylor terms).
- *     Horner in Q0.31 with round-to-nearest products; the small corrections are
- *     carried with 62 fraction bits before the final rounding to Q1.30.
- *  5. the quadrant k mod 4 picks (+-sin r, +-cos r).
+ * Method (no floating point, no division, 32x32->64 multiplies only, one table):
+ *  1. j = round(x / h), h = pi/256 (128 steps per quadrant), from a Q3.28 copy of x;
+ *     |j| <= 652.
+ *  2. d = x - j h in 64 bits with 59 fraction bits (h rounded to 2^-60: <= 652 2^-60
+ *     rad), then Q.38 (|d| <= h/2 + 2^-20 < 2^-7, error 2^-39 rad).
+ *  3. quadrant (j >> 7) & 3, i = j & 127; from the quarter-wave table T[k] = sin(k h)
+ *     (Q1.30, k = 0..128, rounded to nearest: 0.5 LSB), S = T[i], C = T[128 - i] =
+ *     cos(i h), and the angle-addition formulas
+ *        sin(i h + d) = S + (S (cos d - 1) + C sin d),  cos(i h + d) = C + (C (cos d - 1) - S sin d)
+ *     with cos d - 1 = -d^2/2 (dropped d^4/24 < 6e-11 = 0.07 LSB) and sin d = d - d^3/6
+ *     (dropped d^5/120 < 1e-13), the corrections summed with 68 fraction bits and rounded
+ *     once.
+ *  4. the quadrant picks (+-sin, +-cos).
  *
  * Error bound (stated, and asserted by tests/test_fx.c against long double sinl/cosl
  * over 10^6 angles spanning all of Q3.28): |error| <= FX_TRIG_MAX_ERR_LSB = 2 LSB of
- * Q1.30 (1.86e-9). Budget: final rounding 0.5 LSB, r rounding 0.25 LSB, Horner and
- * coefficient rounding < 0.1 LSB. The measured maximum is printed by the test.
- * Outputs lie in [-2^30, 2^30] (+-1.0 is exact); nothing saturates.
+ * Q1.30 (1.86e-9). Budget: table entry 0.5 LSB, final rounding 0.5 LSB, dropped terms
+ * 0.07, d's rounding and the correction's products < 0.02; total < 1.1 LSB. The measured
+ * maximum is printed by the test. Outputs lie in [-2^30, 2^30]; nothing saturates.
  */
 
-#define HALF_PI_Q59 INT64_C(905502432259640355) /* pi/2 * 2^59 */
-#define TWO_OVER_PI_Q31 ((int32_t)1367130551)    /* 2/pi * 2^31 (int32: one SMULL) */
+/* sin(k pi / 256) in Q1.30, k = 0..128 (rounded to nearest from the double sin). */
+static const int32_t SIN_TAB[129] = {
+    0, 13176464, 26350943, 39521455, 52686014, 65842639, 78989349, 92124163,
+    105245103, 118350194, 131437462, 144504935, 157550647, 170572633, 183568930, 196537583,
+    209476638, 222384147, 235258165, 248096755, 260897982, 273659918, 286380643, 299058239,
+    311690799, 324276419, 336813204, 349299266, 361732726, 374111709, 386434353, 398698801,
+    410903207, 423045732, 435124548, 447137835, 459083786, 470960600, 482766489, 494499676,
+    506158392, 517740883, 529245404, 540670223, 552013618, 563273883, 574449320, 585538248,
+    596538995, 607449906, 618269338, 628995660, 639627258, 650162530, 660599890, 670937767,
+    681174602, 691308855, 701339000, 711263525, 721080937, 730789757, 740388522, 749875788,
+    759250125, 768510122, 777654384, 786681534, 795590213, 804379079, 813046808, 821592095,
+    830013654, 838310216, 846480531, 854523370, 862437520, 870221790, 877875009, 885396022,
+    892783698, 900036924, 907154608, 914135678, 920979082, 927683790, 934248793, 940673101,
+    946955747, 953095785, 959092290, 964944360, 970651112, 976211688, 981625251, 986890984,
+    992008094, 996975812, 1001793390, 1006460100, 1010975242, 1015338134, 1019548121, 1023604567,
+    1027506862, 1031254418, 1034846671, 1038283080, 1041563127, 1044686319, 1047652185, 1050460278,
+    1053110176, 1055601479, 1057933813, 1060106826, 1062120190, 1063973603, 1065666786, 1067199483,
+    1068571464, 1069782521, 1070832474, 1071721163, 1072448455, 1073014240, 1073418433, 1073660973,
+    1073741824,
+};
+
+#define H_Q59 INT64_C(7074237752028440)          /* pi/256 * 2^59 = 7074237752028440.28 */
+#define INV_H_Q24 ((int32_t)1367130551)          /* 256/pi * 2^24 (int32: one SMULL) */
 #define TWO_PI_Q29 INT64_C(3373259426)           /* 2 pi * 2^29 = 3373259426.13 */
 
-/* round(p / 2^s), ties away from zero (arithmetic >> as in fx.c); s >= 1. */
-static int64_t rsh(int64_t p, unsigned s)
-{
-    return (p + ((int64_t)1 << (s - 1u)) - (p < 0 ? 1 : 0)) >> s;
-}
-
-/* a * b with 31 fraction bits each, result with 31: one SMULL plus the rounding. */
-static int32_t mul31(int32_t a, int32_t b) { return (int32_t)rsh((int64_t)a * (int64_t)b, 31u); }
+/* round(p / 2^s) (arithmetic >> as in fx.c), ties toward +inf: the internal roundings of the core (a tie moves the
+ * result by half an LSB of an intermediate at most, inside the budget below); s >= 1. */
+static inline int64_t rhu(int64_t p, unsigned s) { return (p + ((int64_t)1 << (s - 1u))) >> s; }
 
 /*
  * Scaling and overflow: Q3.28 in, Q2.29 out in [-pi, pi). The input is doubled (exact)
@@ -53,33 +69,9 @@ int32_t fx_wrap_pi_q3_28(int32_t angle_q3_28)
     return (int32_t)a;
 }
 
-/* sin r and cos r for r in Q0.31, |r| <= pi/4 + 2^-28; results in Q2.62 (int64). */
-static void sincos_octant(int32_t r_q31, int64_t *s_q62, int64_t *c_q62)
-{
-    const int32_t z = mul31(r_q31, r_q31); /* r^2, Q0.31, <= 0.62 */
-    int32_t p = 54;                        /* 1/39916800 */
-    p = 5918 - mul31(z, p);                /* 1/362880 */
-    p = 426088 - mul31(z, p);              /* 1/5040 */
-    p = 17895697 - mul31(z, p);            /* 1/120 */
-    p = 357913941 - mul31(z, p);           /* 1/6; p in (0.16, 0.167] */
-    int32_t q = 4;                         /* 1/479001600 */
-    q = 592 - mul31(z, q);                 /* 1/3628800 */
-    q = 53261 - mul31(z, q);               /* 1/40320 */
-    q = 2982616 - mul31(z, q);             /* 1/720 */
-    q = 89478485 - mul31(z, q);            /* 1/24 */
-    q = 1073741824 - mul31(z, q);          /* 1/2; q in (0.47, 0.5] */
-    /* z P in Q0.34 (<= 0.103), then r z P with 62 fraction bits */
-    const int32_t zp_q34 = (int32_t)rsh((int64_t)z * (int64_t)p, 28u);
-    const int64_t rzp_q62 = rsh((int64_t)r_q31 * (int64_t)zp_q34, 3u);
-    *s_q62 = (int64_t)r_q31 * INT64_C(2147483648) - rzp_q62;
-    /* 1 - cos = z Q with 62 fraction bits */
-    *c_q62 = (INT64_C(1) << 62) - (int64_t)z * (int64_t)q;
-}
-
 /*
- * The shared core: x in 59 fraction bits, |x| < 8 rad (so |x| < 2^62).
- * k from a Q3.28 copy of x (floor, error < 2^-28; k may then be off by one only
- * within 2^-27 of a quadrant boundary, where |r| is still < pi/4 + 2^-26).
+ * The shared core: x in 59 fraction bits, |x| < 8 rad (so |x| < 2^62). j from a Q3.28
+ * copy of x (floor, error < 2^-28 rad, i.e. < 3e-7 of a step), so |d| <= h/2 + 2^-20.
  */
 static void sincos_q59(int64_t x_q59, int32_t *sin_q1_30, int32_t *cos_q1_30)
 {
@@ -87,18 +79,21 @@ static void sincos_q59(int64_t x_q59, int32_t *sin_q1_30, int32_t *cos_q1_30)
      * (from "(int32_t)(x >> 31)" GCC 12 derives the high word from x and emits
      * umull + mla: the 64x64 pitfall) */
     const int32_t x_q28 = (int32_t)(uint32_t)((uint64_t)x_q59 >> 31);
-    const int64_t kx = (int64_t)x_q28 * (int64_t)TWO_OVER_PI_Q31; /* Q.59 */
-    const int32_t k = (int32_t)rsh(kx, 59u);            /* in [-5, 5] */
-    const int64_t r_q59 = x_q59 - (int64_t)k * HALF_PI_Q59;
-    const int32_t r_q31 = (int32_t)rsh(r_q59, 28u);
-    int64_t s = 0;
-    int64_t c = 0;
-    sincos_octant(r_q31, &s, &c);
-    const int32_t s30 = (int32_t)rsh(s, 32u);
-    const int32_t c30 = (int32_t)rsh(c, 32u);
+    const int32_t j = (int32_t)rhu((int64_t)x_q28 * (int64_t)INV_H_Q24, 52u); /* |j| <= 652 */
+    const int64_t d_q59 = x_q59 - (int64_t)j * H_Q59; /* the one umull of this file */
+    const int32_t d = (int32_t)rhu(d_q59, 21u);       /* Q.38, |d| < 2^31 */
+    const uint32_t i = (uint32_t)j & 127u;
+    const int32_t sv = SIN_TAB[i], cv = SIN_TAB[128u - i];
+    const int32_t d2 = (int32_t)rhu((int64_t)d * (int64_t)d, 38u);   /* d^2, Q.38, < 2^24 */
+    const int32_t d3 = (int32_t)rhu((int64_t)d * (int64_t)d2, 38u);  /* d^3, Q.38, < 2^17 */
+    const int32_t sd = d - (int32_t)rhu((int64_t)d3 * 715827883, 32u); /* sin d (1/6 = 715827883 2^-32) */
+    const int32_t cm = -(d2 >> 1);                                     /* cos d - 1 (the halving floors: < 2^-38) */
+    /* Q1.30 x Q.38 = Q.68; each product < 2^61, each sum < 2^62 */
+    const int32_t s30 = sv + (int32_t)rhu((int64_t)sv * cm + (int64_t)cv * sd, 38u);
+    const int32_t c30 = cv + (int32_t)rhu((int64_t)cv * cm - (int64_t)sv * sd, 38u);
     int32_t so = s30;
     int32_t co = c30;
-    switch ((uint32_t)k & 3u) {
+    switch (((uint32_t)j >> 7) & 3u) {
     case 1u: so = c30; co = -s30; break;
     case 2u: so = -s30; co = -c30; break;
     case 3u: so = -c30; co = s30; break;
