@@ -14,9 +14,10 @@
  *    so Lg Lf h = H D^-1 B needs only n(B e1) = -ef - k3, n(B e2) = -k2 - k3, and
  *    H D^-1 bias only n(bias): three numerators sharing k2, k3 and one 1 / det D.
  *  - 1 / det D and 1 / det Lg Lf h: ctl_recip (normalise, one 32/32 UDIV, one Newton step).
- *  - Bezier: the Bernstein basis B_{i,n}(s) for n = M, M-1, M-2 from the powers of s and
- *    1 - s, shared by both outputs; b, h = -b' s' and -b'' s'^2 are then dot products with
- *    the weights ctl_prepare differenced and scaled once.
+ *  - Bezier: ctl_prepare elevates the gait to degree 6 (the same polynomials) and
+ *    differences and scales the weights once; a tick computes the Bernstein bases of
+ *    degrees 6, 5, 4 from the powers of s and 1 - s (shared by both outputs, straight-line
+ *    code), and b, h = -b' s', -b'' s'^2 are dot products.
  * Rounding: products are rounded to nearest by adding half and shifting (ties toward
  * +inf, documented exception to fx.h's ties-away rule; ties are exact binary halves and
  * never matter to the bounds). Every int64 sum is bounded in the comments; a value that
@@ -28,6 +29,11 @@
 #endif
 
 #define ONE30 ((int32_t)1 << 30)
+
+/* An empty asm that hides a value's range from the optimiser (no instruction): GCC 12
+ * knows the basis values are >= 0 and multiplies by them with umull + mla (plus the
+ * sign fix-ups) instead of one smlal. */
+#define OPAQUE(x) __asm__("" : "+r"(x))
 
 /* round(p / 2^n) (half up), n >= 1 */
 static inline int64_t rs(int64_t p, unsigned n) { return (p + ((int64_t)1 << (n - 1u))) >> n; }
@@ -70,6 +76,26 @@ void ctl_trig(const q2_29_t q[3], ctl_trig_t *t)
     t->c13 = (int32_t)rs((int64_t)t->c1 * t->c3 + (int64_t)t->s1 * t->s3, 30u);
 }
 
+/* round(n / d), ties away from zero, d > 0 (prep time only: one 64-bit division) */
+static int64_t div_rnd(int64_t n, int64_t d) { return n >= 0 ? (2 * n + d) / (2 * d) : -((-2 * n + d) / (2 * d)); }
+
+/* Degree elevation of a Bezier curve from degree m to GAIT_MAX_DEGREE (the same
+ * polynomial): a'_i = (i a_{i-1} + (n + 1 - i) a_i) / (n + 1), in Q.45 (16 guard bits,
+ * each step rounds by 2^-46, negligible against the Q2.29 weights derived from it). */
+static void elevate(const q2_29_t *alpha, int32_t m, int64_t a45[GAIT_MAX_DEGREE + 1])
+{
+    for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) a45[i] = (i <= m) ? (int64_t)alpha[i] * 65536 : 0;
+    for (int32_t n = m; n < GAIT_MAX_DEGREE; n++) {
+        int64_t prev = a45[0];
+        for (int32_t i = 1; i <= n; i++) {
+            const int64_t cur = a45[i];
+            a45[i] = div_rnd(i * prev + (n + 1 - i) * cur, n + 1);
+            prev = cur;
+        }
+        a45[n + 1] = prev;
+    }
+}
+
 void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *p)
 {
     static const ctl_prep_t zero = {0};
@@ -83,17 +109,18 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     p->degree = m;
     int bad = 0;
     const int32_t sp2 = sat(mr(g->ds_dtheta1_per_rad, g->ds_dtheta1_per_rad, 26u), &bad); /* Q5.26 */
+    const int64_t mm = GAIT_MAX_DEGREE;
     for (int k = 0; k < GAIT_NOUT; k++) {
-        const q2_29_t *a = g->alpha_rad[k];
-        for (int32_t i = 0; i <= m; i++) {
-            p->w0_rad[k][i] = a[i];
-            if (i < m) { /* -M d1 s': M d1 (Q2.29, < 2^35) -> Q5.26, x s' (Q5.26) = Q.52 -> Q5.26 */
-                const int32_t d1m = sat(rs(((int64_t)a[i + 1] - (int64_t)a[i]) * m, 3u), &bad);
+        int64_t a[GAIT_MAX_DEGREE + 1];
+        elevate(g->alpha_rad[k], m, a);
+        for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
+            p->w0_rad[k][i] = sat(rs(a[i], 16u), &bad);
+            if (i < GAIT_MAX_DEGREE) { /* -M d1 s': M d1 (Q.45, < 2^51) -> Q5.26, x s' (Q5.26) = Q.52 -> Q5.26 */
+                const int32_t d1m = sat(rs((a[i + 1] - a[i]) * mm, 19u), &bad);
                 p->w1_rad[k][i] = sat(-mr(d1m, g->ds_dtheta1_per_rad, 26u), &bad);
             }
-            if (i < m - 1) { /* -M (M-1) d2 s'^2: M (M-1) d2 (Q2.29, < 2^39) -> Q8.23, x s'^2 (Q5.26) = Q.49 -> Q9.22 */
-                const int64_t d2 = (int64_t)a[i + 2] - 2 * (int64_t)a[i + 1] + (int64_t)a[i];
-                const int32_t d2m = sat(rs(d2 * m * (m - 1), 6u), &bad);
+            if (i < GAIT_MAX_DEGREE - 1) { /* -M (M-1) d2 s'^2: (Q.45, < 2^54) -> Q8.23, x s'^2 (Q5.26) = Q.49 -> Q9.22 */
+                const int32_t d2m = sat(rs((a[i + 2] - 2 * a[i + 1] + a[i]) * mm * (mm - 1), 22u), &bad);
                 p->w2_rad[k][i] = sat(-mr(d2m, sp2, 27u), &bad);
             }
         }
@@ -101,42 +128,60 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     p->bad = bad != 0;
 }
 
-/* Bernstein bases of degrees M, M-1, M-2 at s (Q1.30, each in [0, 1], summing to 1). */
-static void bases(int32_t m, q1_30_t s, int32_t b[3][GAIT_MAX_DEGREE + 1])
+/* Bernstein bases of degrees 6, 5, 4 at s (Q1.30, each in [0, 1], summing to 1):
+ * C(n, i) s^i (1 - s)^(n - i) from the powers, each product rounded once. */
+static void bases(q1_30_t s, int32_t b6[7], int32_t b5[6], int32_t b4[5])
 {
-    static const int32_t binom[GAIT_MAX_DEGREE + 1][GAIT_MAX_DEGREE + 1] = {
-        {1}, {1, 1}, {1, 2, 1}, {1, 3, 3, 1}, {1, 4, 6, 4, 1}, {1, 5, 10, 10, 5, 1}, {1, 6, 15, 20, 15, 6, 1}};
-    int32_t sp[GAIT_MAX_DEGREE + 1], tp[GAIT_MAX_DEGREE + 1];
-    sp[0] = ONE30;
-    tp[0] = ONE30;
-    sp[1] = s;
-    tp[1] = ONE30 - s;
-    for (int32_t i = 2; i <= GAIT_MAX_DEGREE; i++) {
-        if (i > m) break;
-        sp[i] = (int32_t)mr(sp[i - 1], s, 30u);
-        tp[i] = (int32_t)mr(tp[i - 1], tp[1], 30u);
-    }
-    for (int32_t j = 0; j < 3; j++) {
-        const int32_t n = m - j;
-        b[j][0] = tp[n];
-        b[j][n] = sp[n];
-        for (int32_t i = 1; i < GAIT_MAX_DEGREE; i++) {
-            if (i >= n) break;
-            b[j][i] = binom[n][i] * (int32_t)mr(sp[i], tp[n - i], 30u); /* <= 1 + a few LSB */
-        }
-    }
+    const int32_t t = ONE30 - s;
+    const int32_t s2 = (int32_t)mr(s, s, 30u), t2 = (int32_t)mr(t, t, 30u);
+    const int32_t s3 = (int32_t)mr(s2, s, 30u), t3 = (int32_t)mr(t2, t, 30u);
+    const int32_t s4 = (int32_t)mr(s2, s2, 30u), t4 = (int32_t)mr(t2, t2, 30u);
+    const int32_t s5 = (int32_t)mr(s4, s, 30u), t5 = (int32_t)mr(t4, t, 30u);
+    b4[0] = t4;
+    b4[1] = 4 * (int32_t)mr(s, t3, 30u);
+    b4[2] = 6 * (int32_t)mr(s2, t2, 30u);
+    b4[3] = 4 * (int32_t)mr(s3, t, 30u);
+    b4[4] = s4;
+    b5[0] = t5;
+    b5[1] = 5 * (int32_t)mr(s, t4, 30u);
+    b5[2] = 10 * (int32_t)mr(s2, t3, 30u);
+    b5[3] = 10 * (int32_t)mr(s3, t2, 30u);
+    b5[4] = 5 * (int32_t)mr(s4, t, 30u);
+    b5[5] = s5;
+    b6[0] = (int32_t)mr(t5, t, 30u);
+    b6[1] = 6 * (int32_t)mr(s, t5, 30u);
+    b6[2] = 15 * (int32_t)mr(s2, t4, 30u);
+    b6[3] = 20 * (int32_t)mr(s3, t3, 30u);
+    b6[4] = 15 * (int32_t)mr(s4, t2, 30u);
+    b6[5] = 6 * (int32_t)mr(s5, t, 30u);
+    b6[6] = (int32_t)mr(s5, s, 30u);
+    for (int i = 0; i < 7; i++) OPAQUE(b6[i]);
+    for (int i = 0; i < 6; i++) OPAQUE(b5[i]);
+    for (int i = 0; i < 5; i++) OPAQUE(b4[i]);
 }
 
-/* sum_{i <= n} w[i] b[i] / 2^30 rounded; |w| < 2^31 and sum b ~ 2^30: |sum| < 2^61.1 */
-static inline int64_t wsum(const int32_t *w, const int32_t *b, int32_t n)
+/* sum_i w[i] b[i] / 2^30 rounded, written out (GCC -O2 keeps the loop otherwise);
+ * |w| < 2^31 and sum b ~ 2^30: |sum| < 2^61.1 */
+#define P_(i) acc += (int64_t)w[i] * b[i]
+static inline int64_t wsum5(const int32_t *w, const int32_t *b)
 {
-    int64_t acc = 0;
-    for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
-        if (i > n) break;
-        acc += (int64_t)w[i] * (int64_t)b[i];
-    }
+    int64_t acc = (int64_t)w[0] * b[0];
+    P_(1); P_(2); P_(3); P_(4);
     return rs(acc, 30u);
 }
+static inline int64_t wsum6(const int32_t *w, const int32_t *b)
+{
+    int64_t acc = (int64_t)w[0] * b[0];
+    P_(1); P_(2); P_(3); P_(4); P_(5);
+    return rs(acc, 30u);
+}
+static inline int64_t wsum7(const int32_t *w, const int32_t *b)
+{
+    int64_t acc = (int64_t)w[0] * b[0];
+    P_(1); P_(2); P_(3); P_(4); P_(5); P_(6);
+    return rs(acc, 30u);
+}
+#undef P_
 
 /* s, y, dy, h and the curvature term -b'' (s' dtheta1)^2 (Q8.23) of both outputs. */
 static void outputs(const ctl_prep_t *p, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out, q8_23_t curv[2],
@@ -149,17 +194,17 @@ static void outputs(const ctl_prep_t *p, const q2_29_t q[3], const q5_26_t dq[3]
         const int64_t sv = rs(prod, 25u);
         out->s = sv > (int64_t)ONE30 ? ONE30 : (q1_30_t)sv;
     }
-    int32_t b[3][GAIT_MAX_DEGREE + 1];
-    bases(p->degree, out->s, b);
+    int32_t b6[7], b5[6], b4[5];
+    bases(out->s, b6, b5, b4);
     const int32_t dq0sq = sat(mr(dq[0], dq[0], 29u), bad); /* Q8.23 */
     for (int k = 0; k < 2; k++) {
         const int qa = (k == 0) ? 2 : 1; /* theta3 (torso), theta2 (swing) */
-        const int64_t bk = wsum(p->w0_rad[k], b[0], p->degree);
+        const int64_t bk = wsum7(p->w0_rad[k], b6), hk = wsum6(p->w1_rad[k], b5), ck = wsum5(p->w2_rad[k], b4);
         out->y_rad[k] = sat((int64_t)q[qa] - bk, bad);
-        out->h1_rad[k] = sat(wsum(p->w1_rad[k], b[1], p->degree - 1), bad);
+        out->h1_rad[k] = sat(hk, bad);
         /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52, + dq_a 2^26 */
         out->dy_rad_s[k] = sat(rs((int64_t)out->h1_rad[k] * dq[0] + (int64_t)dq[qa] * ((int64_t)1 << 26), 26u), bad);
-        const int32_t c2 = sat(wsum(p->w2_rad[k], b[2], p->degree - 2), bad); /* Q9.22 */
+        const int32_t c2 = sat(ck, bad); /* Q9.22 */
         curv[k] = sat(mr(c2, dq0sq, 22u), bad); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
     }
 }
@@ -186,10 +231,17 @@ static void bias(const model_fx_params_t *p, bool coriolis, const ctl_trig_t *t,
     b[2] = sat(b3, bad);
 }
 
-/* x = n R 2^-sh rounded and saturated (n int32, R from ctl_recip) */
+/* x = n R 2^-sh rounded and saturated (n int32, R from ctl_recip). For sh >= 33 (the
+ * usual case for 1/det D) from the product's high word with 32-bit shifts: then |x| <
+ * 2^29 and the double rounding adds at most 2^-(sh-32) LSB. */
 static inline int32_t scale_recip(int32_t n, int32_t r, unsigned sh, int *bad)
 {
-    return sat(rs((int64_t)n * (int64_t)r, sh), bad);
+    const int64_t p = (int64_t)n * (int64_t)r;
+    if (sh >= 33u) {
+        const int32_t hi = (int32_t)(p >> 32);
+        return (hi + (1 << (sh - 33u))) >> (sh - 32u);
+    }
+    return sat(rs(p, sh), bad);
 }
 
 ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const q2_29_t q[3], const q5_26_t dq[3],

@@ -55,6 +55,15 @@ static const int32_t SIN_TAB[129] = {
  * result by half an LSB of an intermediate at most, inside the budget below); s >= 1. */
 static inline int64_t rhu(int64_t p, unsigned s) { return (p + ((int64_t)1 << (s - 1u))) >> s; }
 
+/* rhu(p, s) known to fit an int32, taken as the low word through uint32_t: a plain int32
+ * for the next SMULL (from "(int32_t)(p >> s)" GCC 12 derives a wider operand and emits
+ * umull + mla: the 64x64 pitfall) */
+static inline int32_t rhu32(int64_t p, unsigned s) { return (int32_t)(uint32_t)((uint64_t)rhu(p, s)); }
+
+/* An empty asm that hides a value's range from the optimiser (no instruction): GCC 12
+ * knows d^2 >= 0 and then multiplies by it with umull + mla instead of one smull. */
+#define OPAQUE(x) __asm__("" : "+r"(x))
+
 /*
  * Scaling and overflow: Q3.28 in, Q2.29 out in [-pi, pi). The input is doubled (exact)
  * and 2 pi (rounded to 2^-29, error 0.13 LSB) added or subtracted at most once, since
@@ -79,13 +88,15 @@ static void sincos_q59(int64_t x_q59, int32_t *sin_q1_30, int32_t *cos_q1_30)
      * (from "(int32_t)(x >> 31)" GCC 12 derives the high word from x and emits
      * umull + mla: the 64x64 pitfall) */
     const int32_t x_q28 = (int32_t)(uint32_t)((uint64_t)x_q59 >> 31);
-    const int32_t j = (int32_t)rhu((int64_t)x_q28 * (int64_t)INV_H_Q24, 52u); /* |j| <= 652 */
+    const int32_t j = rhu32((int64_t)x_q28 * (int64_t)INV_H_Q24, 52u); /* |j| <= 652 */
     const int64_t d_q59 = x_q59 - (int64_t)j * H_Q59; /* the one umull of this file */
-    const int32_t d = (int32_t)rhu(d_q59, 21u);       /* Q.38, |d| < 2^31 */
+    const int32_t d = rhu32(d_q59, 21u);             /* Q.38, |d| < 2^31 */
     const uint32_t i = (uint32_t)j & 127u;
     const int32_t sv = SIN_TAB[i], cv = SIN_TAB[128u - i];
-    const int32_t d2 = (int32_t)rhu((int64_t)d * (int64_t)d, 38u);   /* d^2, Q.38, < 2^24 */
-    const int32_t d3 = (int32_t)rhu((int64_t)d * (int64_t)d2, 38u);  /* d^3, Q.38, < 2^17 */
+    int32_t d2 = rhu32((int64_t)d * (int64_t)d, 38u);                  /* d^2, Q.38, < 2^24 */
+    OPAQUE(d2);
+    int32_t d3 = rhu32((int64_t)d * (int64_t)d2, 38u);                 /* d^3, Q.38, < 2^17 */
+    OPAQUE(d3);
     const int32_t sd = d - (int32_t)rhu((int64_t)d3 * 715827883, 32u); /* sin d (1/6 = 715827883 2^-32) */
     const int32_t cm = -(d2 >> 1);                                     /* cos d - 1 (the halving floors: < 2^-38) */
     /* Q1.30 x Q.38 = Q.68; each product < 2^61, each sum < 2^62 */
