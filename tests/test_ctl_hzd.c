@@ -260,6 +260,42 @@ static void test_saturation_clips_at_u_max_and_reports_it(void **state)
     assert_int_equal(x[1], umax);
 }
 
+/* A command past Q8.23 (here Kd * dy = 20 * 15 = 300 rad/s^2 > 256, as one stale encoder
+ * sample at an impact gives) saturates v quietly: the law still answers, with the sign
+ * of the reference, and the torque limit clips u; it is not a numeric fault. */
+static void test_out_of_range_command_saturates_instead_of_faulting(void **state)
+{
+    (void)state;
+    const gait_fx_t *g = &GAIT_DEFAULT;
+    const ref_gait_t rg = ref_gait_of(g);
+    q2_29_t qf[3];
+    q5_26_t dqf[3];
+    double q[3], dq[3];
+    srand(7);
+    random_state(&rg, qf, dqf, q, dq);
+    dqf[2] = FX_Q5_26(15.0); /* torso rate: dy1 ~ 15 rad/s */
+    dq[2] = 15.0;
+    ctl_out_t out;
+    assert_int_equal(ctl_hzd(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
+    assert_int_equal(out.v_rad_s2[0], INT32_MIN); /* -Kd dy1 saturated at -256 */
+    const ref_ctl_cfg_t cfg = ref_cfg(REF_LAW_HZD);
+    ref_real_t u_ref[2];
+    ref_ctl_out_t ro;
+    ref_ctl_step(&rg, &cfg, q, dq, u_ref, &ro);
+    /* the reference is unsaturated: both must push the same way, far past u_max */
+    for (int i = 0; i < 2; i++) {
+        if (fabs((double)u_ref[i]) > 200.0) assert_true(((double)out.u_nm[i] > 0.0) == ((double)u_ref[i] > 0.0));
+    }
+    q9_22_t u[2] = {out.u_nm[0], out.u_nm[1]};
+    assert_true(ctl_saturate(u, FX_Q9_22(65.0)));
+    /* a stance rate of 14 rad/s (a stale encoder rate of the new stance leg): the curvature
+     * term b'' s'^2 dtheta1^2 passes Q8.23; still an answer, not a numeric fault */
+    random_state(&rg, qf, dqf, q, dq);
+    dqf[0] = FX_Q5_26(14.0);
+    assert_int_equal(ctl_hzd(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
+    assert_int_equal(ctl_ctc(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -268,6 +304,7 @@ int main(void)
         cmocka_unit_test(test_closed_loop_gives_ydd_equal_v),
         cmocka_unit_test(test_singular_decoupling_is_reported_and_gives_zero_torque),
         cmocka_unit_test(test_saturation_clips_at_u_max_and_reports_it),
+        cmocka_unit_test(test_out_of_range_command_saturates_instead_of_faulting),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
