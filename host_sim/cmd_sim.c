@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "gait_zd.h"
 #include "sim_init.h"
 #include "sim_report.h"
 #include "sim_walk.h"
@@ -35,6 +36,18 @@ static const char USAGE[] =
     "  --tick-sync M     contact (default): a tick in which the swing foot lands ends at the\n"
     "                    touchdown and the 1 ms grid restarts there (on an MCU: the contact\n"
     "                    switch's interrupt restarts SysTick); free: a fixed grid (plain SysTick)\n"
+    "  --wire W          ideal (default): the firmware reads the sampled plant and its torque\n"
+    "                    reaches the plant exactly; can: both cross biped-drives' CAN frames in\n"
+    "                    memory (hal/sim/hal_sim_wire.h, docs/can.md): 12-bit torque commands,\n"
+    "                    16/12-bit replies, readings one tick late, the firmware first runs at\n"
+    "                    tick 1 and walks from tick 2. can implies --tick-sync free (the wire is\n"
+    "                    lockstep with whole ticks; --tick-sync contact with it is an error) and\n"
+    "                    allows no --noise and only deadline injections\n"
+    "  --clearance C     phase (default): the clearance column as described below; plant: the\n"
+    "                    plant's own figure (outside the graze zone), as biped-drives prints it\n"
+    "  --orbit-grid N    intervals of the zero-dynamics analysis that finds the initial orbit's\n"
+    "                    dtheta1- (default: sim_init's 1000, or the gait file's fact;\n"
+    "                    biped-drives uses 400); not for the book gait\n"
     "  --debounce N      firmware contact debounce in ticks (default 2, fw_config_default); a\n"
     "                    landing seen by both switches (swing closed, stance open) swaps at once\n"
     "  --perturb F       scale the initial pre-impact velocity by (1 + F), F in [-0.5, 0.5]\n"
@@ -72,10 +85,11 @@ static const char USAGE2[] =
 typedef struct {
     sim_walk_cfg_t w;
     const char *gait_name, *log_path;
-    bool quiet, events, bench, impact_given, theta1d_given, duration_given;
+    bool quiet, events, bench, impact_given, theta1d_given, duration_given, sync_given, clr_plant;
     double g_m_s2, perturb;
     double th1_plus_rad, th1_minus_rad; /* the gait's, for the clearance column's phase */
     uint32_t orbit_from;
+    int orbit_grid; /* 0: sim_init's own */
 } opts_t;
 
 static int bad_arg(const char *opt, const char *val, const char *want)
@@ -163,7 +177,14 @@ static int option(const char *a, const char *val, opts_t *o)
     } else if (strcmp(a, "--tick") == 0) {
         if ((rc = whole(a, val, 100, 100000, &v)) == 0) o->w.tick_us = (uint32_t)v;
     } else if (strcmp(a, "--tick-sync") == 0) {
-        if ((rc = choice(a, val, "contact", "free", &c)) == 0) s->tick_sync = c ? HAL_SIM_TICK_FREE : HAL_SIM_TICK_CONTACT;
+        if ((rc = choice(a, val, "contact", "free", &c)) == 0)
+            s->tick_sync = c ? HAL_SIM_TICK_FREE : HAL_SIM_TICK_CONTACT, o->sync_given = true;
+    } else if (strcmp(a, "--wire") == 0) {
+        if ((rc = choice(a, val, "ideal", "can", &c)) == 0) s->can_wire = c != 0;
+    } else if (strcmp(a, "--clearance") == 0) {
+        if ((rc = choice(a, val, "phase", "plant", &c)) == 0) o->clr_plant = c != 0;
+    } else if (strcmp(a, "--orbit-grid") == 0) {
+        if ((rc = whole(a, val, 10, 100000, &v)) == 0) o->orbit_grid = (int)v;
     } else if (strcmp(a, "--debounce") == 0) {
         if ((rc = whole(a, val, 1, 100, &v)) == 0) o->w.fw.contact_debounce_ticks = (uint32_t)v;
     } else if (strcmp(a, "--perturb") == 0) {
@@ -209,6 +230,13 @@ static int parse(int argc, char **argv, opts_t *o)
         if (rc != 0) return rc;
         i++; /* the option's value */
     }
+    if (o->w.sim.can_wire) {
+        if (o->sync_given && o->w.sim.tick_sync != HAL_SIM_TICK_FREE) {
+            fprintf(stderr, "biped-sim: --wire can needs --tick-sync free (the CAN wire is lockstep with whole ticks)\n");
+            return 2;
+        }
+        o->w.sim.tick_sync = HAL_SIM_TICK_FREE;
+    }
     if (!o->duration_given)
         o->w.sim.max_duration_s = o->w.sim.max_steps > 0 ? 10.0 + 5.0 * (double)o->w.sim.max_steps : 60.0;
     return 0;
@@ -231,6 +259,16 @@ static int setup(opts_t *o, sim_gait_t *gait)
         pc->model.g_m_s2 = o->g_m_s2;
         o->w.fw_model = pc->model;
         o->w.fw_model_set = true;
+    }
+    if (o->orbit_grid > 0 && !gait->is_book) { /* the orbit rate on this grid, as the gait's fact */
+        gait_zd_t z;
+        if (gait_zd_analyse(&gait->g, &pc->model, o->orbit_grid, &z) != 0 || !z.ok) {
+            fprintf(stderr, "biped-sim: --orbit-grid %d: gait '%s' has no periodic orbit on that grid\n", o->orbit_grid,
+                    gait->label);
+            return 2;
+        }
+        gait->g.dtheta1_minus_rad_s = z.dtheta1_minus_rad_s;
+        gait->g.facts.g_m_s2 = pc->model.g_m_s2;
     }
     if (sim_init_state_scaled(gait, &pc->model, 1.0 + o->perturb, &o->w.sim.init, err, sizeof err) != 0) {
         fprintf(stderr, "biped-sim: initial state: %s\n", err);
@@ -326,7 +364,7 @@ static int run(opts_t *o)
     }
     uint32_t n = o->w.sim.max_steps;
     rep.orbit_from_step = o->orbit_from > 0 ? o->orbit_from : (n >= 200 || n == 0) ? 101u : n / 2u + 1u;
-    sim_report_set_phase(&rep, o->th1_plus_rad, o->th1_minus_rad);
+    if (!o->clr_plant) sim_report_set_phase(&rep, o->th1_plus_rad, o->th1_minus_rad);
     sim_report_table_header(&rep);
     double wall0 = wall_now_s();
     sim_walk_log(w, &rep, true); /* tick 0 */

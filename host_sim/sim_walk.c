@@ -107,7 +107,8 @@ int sim_walk_start(sim_walk_t *w, const sim_walk_cfg_t *cfg, char *err, size_t e
     }
     for (unsigned i = 0; i < cfg->n_inj && i < SIM_WALK_MAX_INJ; i++) {
         if (inject(&cfg->inj[i]) != 0) {
-            snprintf(err, errlen, "fault injection %u refused by hal_sim", i + 1);
+            snprintf(err, errlen, "fault injection %u refused by hal_sim%s", i + 1,
+                     cfg->sim.can_wire ? " (with the CAN wire only deadline injections apply)" : "");
             return -1;
         }
     }
@@ -131,6 +132,7 @@ int sim_walk_start(sim_walk_t *w, const sim_walk_cfg_t *cfg, char *err, size_t e
             return -1;
         }
     }
+    if (cfg->sim.can_wire) return 0; /* the first readings cross the wire at tick 1 (sim_walk_tick) */
     timed_tick(w); /* tick 0: INIT -> IDLE */
     w->walk_cmd_ok = fw_command(&w->fw, FW_CMD_WALK) == FW_OK;
     if (w->walk_cmd_ok) timed_tick(w); /* tick 0 again, now WALK: torque from t = 0 */
@@ -147,6 +149,11 @@ int sim_walk_tick(sim_walk_t *w)
         return e == HAL_ERR_STOP ? 1 : -1;
     }
     timed_tick(w);
+    if (w->cfg.sim.can_wire && !w->walk_cmd_ok) { /* as biped-fwcan: WALK once IDLE, from the next tick */
+        fw_telemetry_t t;
+        fw_get_telemetry(&w->fw, &t);
+        if (t.state == FW_STATE_IDLE) w->walk_cmd_ok = fw_command(&w->fw, FW_CMD_WALK) == FW_OK;
+    }
     return 0;
 }
 

@@ -20,6 +20,10 @@
  * Then each sim_walk_tick: hal_wait_next_tick (the plant integrates one period with the
  * torque held), fw_notify_missed_tick on HAL_ERR_TIMEOUT, fw_tick. After the run the
  * drives are disabled (as fw_run does).
+ * With sim.can_wire (biped-sim --wire can) the readings of tick k are the CAN replies of
+ * tick k-1, so tick 0 has none: the firmware first runs at tick 1 (INIT -> IDLE, drives
+ * enabled), FW_CMD_WALK follows that tick, and WALK acts from tick 2 -- the start-up of
+ * biped-fwcan on vcan and of biped-drives --in-process.
  */
 
 typedef enum {

@@ -2,6 +2,8 @@
 /* SPDX-License-Identifier: MIT */
 #include "hal_sim.h"
 
+#include "hal_sim_wire.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -43,6 +45,7 @@ static struct {
     struct timespec wall0;
     hal_fault_t faults[HAL_SIM_FAULT_LOG];
     uint32_t n_faults;
+    hal_sim_wire_t wire; /* can_wire: the in-memory CAN transport */
 } S;
 
 /* ---- configuration ------------------------------------------------------------------ */
@@ -75,6 +78,11 @@ static const char *config_error(const hal_sim_config_t *c)
     if (c->tick_sync != HAL_SIM_TICK_FREE && c->tick_sync != HAL_SIM_TICK_CONTACT)
         return "tick sync must be FREE or CONTACT";
     if (!(c->drive_limit_nm >= 0.0 && c->drive_limit_nm < 500.0)) return "drive limit must be in [0, 500) N m";
+    if (c->can_wire && c->tick_sync != HAL_SIM_TICK_FREE)
+        return "the CAN wire needs tick sync FREE (it is lockstep with whole ticks)";
+    if (c->can_wire && (c->enc_noise_rad > 0.0 || c->imu_noise_rad > 0.0 || c->imu_rate_noise_rad_s > 0.0 ||
+                        c->enc_counts_per_rev > 0))
+        return "the CAN wire takes no sensor noise or encoder quantisation (its frames quantise)";
     return NULL;
 }
 
@@ -98,7 +106,7 @@ const char *hal_sim_error_text(void) { return S.err; }
 hal_err_t hal_sim_inject_sensor(hal_sim_channel_t ch, hal_sim_sensor_fault_t mode, uint64_t from_tick)
 {
     if ((unsigned)ch >= HAL_SIM_NCH || (mode != HAL_SIM_SENSOR_STALE && mode != HAL_SIM_SENSOR_INVALID) ||
-        S.n_sens >= MAX_INJ)
+        S.n_sens >= MAX_INJ || S.cfg.can_wire)
         return HAL_ERR_ARG;
     S.sens[S.n_sens++] = (inj_sensor_t){ch, mode, from_tick};
     return HAL_OK;
@@ -106,7 +114,7 @@ hal_err_t hal_sim_inject_sensor(hal_sim_channel_t ch, hal_sim_sensor_fault_t mod
 
 hal_err_t hal_sim_inject_drive_fault(int leg, uint32_t code, uint64_t from_tick)
 {
-    if ((leg != HAL_LEG_A && leg != HAL_LEG_B) || code == 0 || S.n_drv >= MAX_INJ) return HAL_ERR_ARG;
+    if ((leg != HAL_LEG_A && leg != HAL_LEG_B) || code == 0 || S.n_drv >= MAX_INJ || S.cfg.can_wire) return HAL_ERR_ARG;
     S.drv[S.n_drv++] = (inj_drive_t){leg, code, from_tick};
     return HAL_OK;
 }
@@ -273,6 +281,7 @@ hal_err_t hal_init(uint32_t tick_period_us)
     S.rng = S.cfg.seed;
     memset(&S.snap, 0, sizeof S.snap);
     sample(0);
+    if (S.cfg.can_wire) hal_sim_wire_init(&S.wire, tick_period_us, 0, NULL);
     clock_gettime(CLOCK_MONOTONIC, &S.wall0);
     S.initialised = true;
     return HAL_OK;
@@ -371,6 +380,18 @@ static double sync_step(double dt_s)
 static void advance_tick(void)
 {
     double dt_s = (double)S.period_us * 1e-6;
+    if (S.cfg.can_wire) { /* hal_sim_wire.h's tick: exchange, step, receive */
+        uint64_t t_k_us = S.time_us;
+        hal_sim_wire_exchange(&S.wire, S.p, t_k_us, S.tau_applied_nm);
+        double lim = S.cfg.drive_limit_nm;
+        for (int i = 0; i < HAL_NLEGS && lim > 0.0; i++) S.tau_applied_nm[i] = fmax(-lim, fmin(lim, S.tau_applied_nm[i]));
+        (void)plant_step(S.p, dt_s, S.tau_applied_nm);
+        S.tick++;
+        S.time_us = S.tick * S.period_us;
+        S.t_s = (double)S.time_us * 1e-6;
+        hal_sim_wire_receive(&S.wire, t_k_us, S.time_us);
+        return;
+    }
     applied_torque(S.tau_applied_nm);
     uint32_t n0 = plant_impact_count(S.p);
     bool try_sync = S.cfg.tick_sync == HAL_SIM_TICK_CONTACT && impact_possible(dt_s);
@@ -424,7 +445,8 @@ hal_err_t hal_read_sensors(hal_sensors_t *out)
 {
     if (out == NULL) return HAL_ERR_ARG;
     if (!S.initialised) return HAL_ERR_STATE;
-    *out = S.snap;
+    if (S.cfg.can_wire) hal_sim_wire_sensors(&S.wire, S.time_us, out);
+    else *out = S.snap;
     return HAL_OK;
 }
 
@@ -433,12 +455,13 @@ hal_err_t hal_write_torques(const q9_22_t torque_nm[HAL_NLEGS])
     if (torque_nm == NULL) return HAL_ERR_ARG;
     if (!S.initialised || !S.enabled) return HAL_ERR_STATE;
     for (int i = 0; i < HAL_NLEGS; i++) S.tau_cmd_nm[i] = ldexp((double)torque_nm[i], -FX_F_Q9_22);
-    return HAL_OK;
+    return S.cfg.can_wire ? hal_sim_wire_write(&S.wire, torque_nm) : HAL_OK;
 }
 
 hal_err_t hal_drives_enable(bool enable)
 {
     if (!S.initialised) return HAL_ERR_STATE;
+    if (S.cfg.can_wire && hal_sim_wire_enable(&S.wire, enable, S.time_us) != HAL_OK) return HAL_ERR_STATE;
     S.enabled = enable;
     memset(S.tau_cmd_nm, 0, sizeof S.tau_cmd_nm); /* both transitions start from 0 N m */
     return HAL_OK;

@@ -78,6 +78,13 @@ typedef struct {
     double drive_limit_nm;       /* each drive clamps |tau| to this (0 = no clamp) */
     bool realtime;               /* also pace ticks to the wall clock */
     hal_sim_tick_t tick_sync;    /* FREE (default) or CONTACT */
+    bool can_wire;               /* false (default, "ideal"): the firmware reads the sampled plant
+                                    and its torques reach the plant exactly; true ("can"): both
+                                    cross the CAN frames in memory (hal_sim_wire.h): 12-bit torque
+                                    commands, 16/12-bit replies, the IMU frame, readings one tick
+                                    late. Needs tick_sync FREE (the wire is lockstep with whole
+                                    ticks), no sensor noise or quantisation of hal_sim's own (the
+                                    frames quantise) and no sensor or drive fault injection */
 } hal_sim_config_t;
 
 /* The "book" gait's fixed-point pre-impact state (model-notes.md, g0 = 9.8 figures). */
