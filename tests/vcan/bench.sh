@@ -6,12 +6,17 @@ BUILD=${BUILD:-build}
 B=$BUILD/host
 cat >"$BUILD/vcan/bench-inner.sh" <<INNER
 cd "$(pwd)"
-candump -L -r 8388608 vcan0 >/dev/shm/biped-bench.log 2>/dev/null & c=\$!
-sleep 0.2
+# the guest's chroot has no /dev/shm: a tmpfs keeps candump from falling behind (over 9p it drops)
+[ -d /dev/shm ] || { mkdir -p /dev/shm && mount -t tmpfs tmpfs /dev/shm; }
+L=/dev/shm/biped-bench.log
+stdbuf -oL candump -L -r 33554432 vcan0 >\$L 2>/dev/null & c=\$!
+n=0; until grep -q " 7FF#" \$L 2>/dev/null || [ \$n -ge 100 ]; do cansend vcan0 7FF#00; sleep 0.1; n=\$((n + 1)); done
 $B/biped-drives --ticks 2000 --quiet & d=\$!
 sleep 0.2
 $B/biped-fwcan --lockstep --ticks 0 >/dev/null & f=\$!
-wait \$d; kill \$f; sleep 0.3; kill \$c; cp /dev/shm/biped-bench.log "$BUILD/vcan/bench.log"
+wait \$d; kill \$f
+n=0; prev=-1; size=\$(wc -c <\$L); while [ "\$size" != "\$prev" ] && [ \$n -lt 600 ]; do prev=\$size; sleep 0.3; size=\$(wc -c <\$L); n=\$((n + 1)); done
+kill \$c; grep -v " 7FF#" \$L >"$BUILD/vcan/bench.log"
 INNER
 sh tests/vcan/vm.sh -- sh "$BUILD/vcan/bench-inner.sh" >/dev/null 2>&1 || { echo "bench: vcan run failed"; exit 0; }
 L=$BUILD/vcan/bench.log
