@@ -38,7 +38,20 @@
 /* round(p / 2^n) (half up), n >= 1 */
 static inline int64_t rs(int64_t p, unsigned n) { return (p + ((int64_t)1 << (n - 1u))) >> n; }
 /* a * b / 2^n rounded, as int64; one SMULL */
-static inline int64_t mr(int32_t a, int32_t b, unsigned n) { return rs((int64_t)a * (int64_t)b, n); }
+static inline int64_t mr(int32_t a, int32_t b, unsigned n)
+{
+    OPAQUE(a); /* see OPAQUE: keeps this one SMULL when GCC knows a range of a or b */
+    OPAQUE(b);
+    return rs((int64_t)a * (int64_t)b, n);
+}
+
+/* a * b as int64, one SMULL (OPAQUE: see above) */
+static inline int64_t mul(int32_t a, int32_t b)
+{
+    OPAQUE(a);
+    OPAQUE(b);
+    return (int64_t)a * (int64_t)b;
+}
 
 static inline int32_t sat(int64_t x, int *bad)
 {
@@ -162,22 +175,22 @@ static void bases(q1_30_t s, int32_t b6[7], int32_t b5[6], int32_t b4[5])
 
 /* sum_i w[i] b[i] / 2^30 rounded, written out (GCC -O2 keeps the loop otherwise);
  * |w| < 2^31 and sum b ~ 2^30: |sum| < 2^61.1 */
-#define P_(i) acc += (int64_t)w[i] * b[i]
+#define P_(i) acc += mul(w[i], b[i])
 static inline int64_t wsum5(const int32_t *w, const int32_t *b)
 {
-    int64_t acc = (int64_t)w[0] * b[0];
+    int64_t acc = mul(w[0], b[0]);
     P_(1); P_(2); P_(3); P_(4);
     return rs(acc, 30u);
 }
 static inline int64_t wsum6(const int32_t *w, const int32_t *b)
 {
-    int64_t acc = (int64_t)w[0] * b[0];
+    int64_t acc = mul(w[0], b[0]);
     P_(1); P_(2); P_(3); P_(4); P_(5);
     return rs(acc, 30u);
 }
 static inline int64_t wsum7(const int32_t *w, const int32_t *b)
 {
-    int64_t acc = (int64_t)w[0] * b[0];
+    int64_t acc = mul(w[0], b[0]);
     P_(1); P_(2); P_(3); P_(4); P_(5); P_(6);
     return rs(acc, 30u);
 }
@@ -207,7 +220,7 @@ static void outputs(const ctl_prep_t *p, const q2_29_t q[3], const q5_26_t dq[3]
         out->y_rad[k] = sat((int64_t)q[qa] - bk, bad);
         out->h1_rad[k] = sat(hk, bad);
         /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52, + dq_a 2^26 */
-        out->dy_rad_s[k] = sat(rs((int64_t)out->h1_rad[k] * dq[0] + (int64_t)dq[qa] * ((int64_t)1 << 26), 26u), &quiet);
+        out->dy_rad_s[k] = sat(rs(mul(out->h1_rad[k], dq[0]) + (int64_t)dq[qa] * ((int64_t)1 << 26), 26u), &quiet);
         const int32_t c2 = sat(ck, bad); /* Q9.22 */
         curv[k] = sat(mr(c2, dq0sq, 22u), &quiet); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
     }
@@ -240,7 +253,7 @@ static void bias(const model_fx_params_t *p, bool coriolis, const ctl_trig_t *t,
  * 2^29 and the double rounding adds at most 2^-(sh-32) LSB. */
 static inline int32_t scale_recip(int32_t n, int32_t r, unsigned sh, int *bad)
 {
-    const int64_t p = (int64_t)n * (int64_t)r;
+    const int64_t p = mul(n, r);
     if (sh >= 33u) {
         const int32_t hi = (int32_t)(p >> 32);
         return (hi + (1 << (sh - 33u))) >> (sh - 32u);
@@ -261,7 +274,7 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const q2_29_t q[3], c
     bias(mp, coriolis, t, dq, be, &bad);
     /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3): Q.54, each term < 2^61 */
     const int32_t c12sq = (int32_t)mr(t->c12, t->c12, 30u), c13sq = (int32_t)mr(t->c13, t->c13, 30u);
-    const int64_t det54 = (int64_t)mp->p0 * ONE30 - (int64_t)mp->p12 * c12sq - (int64_t)mp->p13 * c13sq;
+    const int64_t det54 = (int64_t)mp->p0 * ONE30 - mul(mp->p12, c12sq) - mul(mp->p13, c13sq);
     const int32_t det = sat(rs(det54, 30u), &bad); /* Q7.24 */
     if (det <= 0) return CTL_ENUMERIC;
     unsigned ed = 0;
@@ -271,7 +284,7 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const q2_29_t q[3], c
     const int32_t e12 = (int32_t)mr(mp->r12, t->c12, 30u), e13 = (int32_t)mr(mp->r13, t->c13, 30u);
     const int32_t n1 = sat(-(int64_t)mp->ef - k3, &bad), n2 = sat(-(int64_t)k2 - k3, &bad);
     /* n(bias): Q4.27 x Q9.22 = Q.49 (< 2^61.2) -> Q.19 */
-    const int64_t nb49 = (int64_t)mp->ef * be[0] + (int64_t)k2 * be[1] - (int64_t)k3 * be[2];
+    const int64_t nb49 = mul(mp->ef, be[0]) + mul(k2, be[1]) - mul(k3, be[2]);
     const int32_t nb = sat(rs(nb49, 30u), &bad);
     /* x1 = n / det: Q4.27 n: n R 2^-ed 2^24 -> Q2.29 needs >> (ed - 26); Q.19 nb -> Q8.23: >> (ed - 28) */
     const int32_t m1 = scale_recip(n1, rd, ed - 26u, &bad), m2 = scale_recip(n2, rd, ed - 26u, &bad);
@@ -285,7 +298,7 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const q2_29_t q[3], c
     a[1][0] = sat(mr(g1, m1, 27u), &bad);
     a[1][1] = sat(mr(g1, m2, 27u) - 2 * (int64_t)mp->inv_d22, &bad);
     /* det: Q.56 products, halved before subtracting -> Q.55 -> Q5.26 */
-    const int64_t d55 = ((int64_t)a[0][0] * a[1][1] >> 1) - ((int64_t)a[0][1] * a[1][0] >> 1);
+    const int64_t d55 = (mul(a[0][0], a[1][1]) >> 1) - (mul(a[0][1], a[1][0]) >> 1);
     out->det_lglfh = sat(rs(d55, 29u), &bad);
     /* H D^-1 bias (Q8.23): g x1 (Q5.26 x Q8.23 = Q.49) + b / D (Q4.27 x Q9.22 = Q.49) */
     q8_23_t w[2];
@@ -294,11 +307,10 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const q2_29_t q[3], c
      * drives them past Q8.23 and must not be a numeric fault. */
     int clipped = 0;
     for (int k = 0; k < 2; k++) {
-        const int64_t l49 = (int64_t)(k == 0 ? g0 : g1) * mb
-                            + (int64_t)(k == 0 ? mp->inv_d33 : mp->inv_d22) * be[k == 0 ? 2 : 1];
+        const int64_t l49 = mul(k == 0 ? g0 : g1, mb) + mul(k == 0 ? mp->inv_d33 : mp->inv_d22, be[k == 0 ? 2 : 1]);
         out->lf2h_rad_s2[k] = sat((int64_t)curv[k] - rs(l49, 26u), &clipped);
         /* v = -Kp y - Kd dy: Q16.15 x Q2.29 = Q.44; Q16.15 x Q5.26 = Q.41 (x 8 -> Q.44); < 2^61 */
-        const int64_t v44 = (int64_t)p->gains.kp_per_s2 * out->y_rad[k] + (int64_t)p->gains.kd_per_s * out->dy_rad_s[k] * 8;
+        const int64_t v44 = mul(p->gains.kp_per_s2, out->y_rad[k]) + mul(p->gains.kd_per_s, out->dy_rad_s[k]) * 8;
         out->v_rad_s2[k] = sat(-rs(v44, 21u), &clipped);
         w[k] = sat((int64_t)out->v_rad_s2[k] - out->lf2h_rad_s2[k], &clipped);
     }
@@ -306,8 +318,8 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const q2_29_t q[3], c
     const int32_t da = out->det_lglfh;
     if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) return CTL_ESINGULAR;
     /* u = A^-1 w by Cramer: numerators Q3.28 x Q8.23 = Q.51 (halved: Q.50) -> Q.21 */
-    const int64_t n0 = ((int64_t)a[1][1] * w[0] >> 1) - ((int64_t)a[0][1] * w[1] >> 1);
-    const int64_t nn1 = ((int64_t)a[0][0] * w[1] >> 1) - ((int64_t)a[1][0] * w[0] >> 1);
+    const int64_t n0 = (mul(a[1][1], w[0]) >> 1) - (mul(a[0][1], w[1]) >> 1);
+    const int64_t nn1 = (mul(a[0][0], w[1]) >> 1) - (mul(a[1][0], w[0]) >> 1);
     const int32_t u0n = sat(rs(n0, 29u), &bad), u1n = sat(rs(nn1, 29u), &bad);
     if (bad) { /* |numerator| >= 1024: the exact 64-bit division (never near the gait) */
         const int64_t den = (int64_t)da * 4; /* Q.50 / (Q.26 x 4) = Q.22 */
@@ -319,7 +331,7 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const q2_29_t q[3], c
     const int32_t ra = ctl_recip((uint32_t)(da < 0 ? -da : da), &ea);
     /* u = n / det: Q.21 n R 2^-ea 2^26 -> Q9.22: >> (ea - 27); a saturated |u| >= 512 N m
      * is clipped by ctl_saturate like any other */
-    const int64_t u0 = rs((int64_t)u0n * ra, ea - 27u), u1 = rs((int64_t)u1n * ra, ea - 27u);
+    const int64_t u0 = rs(mul(u0n, ra), ea - 27u), u1 = rs(mul(u1n, ra), ea - 27u);
     out->u_nm[0] = fx_sat32(da < 0 ? -u0 : u0);
     out->u_nm[1] = fx_sat32(da < 0 ? -u1 : u1);
     return CTL_OK;
