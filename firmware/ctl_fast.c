@@ -53,11 +53,16 @@ static inline int64_t mul(int32_t a, int32_t b)
     return (int64_t)a * (int64_t)b;
 }
 
+/* x saturated to int32 (*bad set when it does not fit). The fit test compares the high
+ * word with the low word's sign (asr, cmp, branch) instead of two 64-bit compares. */
 static inline int32_t sat(int64_t x, int *bad)
 {
-    if (x > INT32_MAX) { *bad = 1; return INT32_MAX; }
-    if (x < INT32_MIN) { *bad = 1; return INT32_MIN; }
-    return (int32_t)x;
+    const int32_t lo = (int32_t)(uint32_t)(uint64_t)x, hi = (int32_t)(x >> 32);
+    if (__builtin_expect(hi != (lo >> 31), 0)) {
+        *bad = 1;
+        return hi < 0 ? INT32_MIN : INT32_MAX;
+    }
+    return lo;
 }
 
 /*

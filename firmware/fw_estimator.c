@@ -35,6 +35,25 @@ static q2_29_t leg_angle(q2_29_t theta3_rad, q2_29_t phi_rad)
     return fx_wrap_pi_q3_28((int32_t)ctl_round_shift64(d, 1u));
 }
 
+/* fx_sub (saturating a - b) without the call */
+static inline int32_t sub_sat(int32_t a, int32_t b)
+{
+    const int64_t d = (int64_t)a - (int64_t)b;
+    return d > INT32_MAX ? INT32_MAX : d < INT32_MIN ? INT32_MIN : (int32_t)d;
+}
+
+/* s = ctl_phase(gait, theta1) (ctl_bezier.c), the same value without its two calls:
+ * prod = (theta1 - theta1_plus) ds/dtheta1 (Q.55, < 2^63 - 2^32 for any int32 inputs, so
+ * prod + 2^24 cannot overflow); for prod > 0 the half-up rounding equals
+ * ctl_round_shift64's ties-away one. */
+static q1_30_t phase(const gait_fx_t *gait, q2_29_t theta1_rad)
+{
+    const int64_t prod = ((int64_t)theta1_rad - (int64_t)gait->theta1_plus_rad) * (int64_t)gait->ds_dtheta1_per_rad;
+    if (prod <= 0) return 0;
+    const int64_t s = (prod + ((int64_t)1 << 24)) >> 25;
+    return s > (int64_t)FX_ONE_Q1_30 ? FX_ONE_Q1_30 : (q1_30_t)s;
+}
+
 static void relabel(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *sn)
 {
     int32_t st = est->stance_leg, sw = 1 - est->stance_leg;
@@ -43,10 +62,10 @@ static void relabel(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *s
     est->q_rad[0] = leg_angle(th3, sn->hip[st].angle_rad);   /* theta1 = theta3 - phi_st */
     est->q_rad[1] = leg_angle(th3, sn->hip[sw].angle_rad);   /* theta2 = theta3 - phi_sw */
     est->q_rad[2] = th3;
-    est->dq_rad_s[0] = fx_sub(dth3, sn->hip[st].rate_rad_s);
-    est->dq_rad_s[1] = fx_sub(dth3, sn->hip[sw].rate_rad_s);
+    est->dq_rad_s[0] = sub_sat(dth3, sn->hip[st].rate_rad_s);
+    est->dq_rad_s[1] = sub_sat(dth3, sn->hip[sw].rate_rad_s);
     est->dq_rad_s[2] = dth3;
-    est->s = ctl_phase(gait, est->q_rad[0]);
+    est->s = phase(gait, est->q_rad[0]);
 }
 
 /* Swap now: the swing foot's switch closed while the stance foot's opened in the same tick

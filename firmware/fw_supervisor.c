@@ -4,28 +4,22 @@
 
 #include <stddef.h>
 
-static bool angle_ok(q2_29_t a) { return a >= -FX_PI_Q2_29 && a < FX_PI_Q2_29; }
+/* a in [-pi, pi): one unsigned compare (a + pi in [0, 2 pi), 2 pi < 2^32) */
+static bool angle_ok(q2_29_t a) { return (uint32_t)a + (uint32_t)FX_PI_Q2_29 < 2u * (uint32_t)FX_PI_Q2_29; }
 
-static uint32_t check_channel(const hal_channel_t *c, uint64_t stale_us)
-{
-    if (!c->valid || !angle_ok(c->angle_rad)) return FW_FAULT_SENSOR_INVALID;
-    if ((uint64_t)c->age_us > stale_us) return FW_FAULT_SENSOR_STALE;
-    return FW_FAULT_NONE;
-}
+static bool channel_ok(const hal_channel_t *c) { return c->valid && angle_ok(c->angle_rad); }
 
+static uint32_t max_u32(uint32_t a, uint32_t b) { return a > b ? a : b; }
+
+/* Invalid (any channel, or the contact switches) outranks stale (any channel), which
+ * outranks a drive fault. Straight-line: the per-tick cost of a healthy tick. */
 uint32_t fw_sup_check_sensors(const fw_config_t *cfg, const hal_sensors_t *sensors)
 {
-    uint64_t stale_us = (uint64_t)cfg->stale_limit_ticks * (uint64_t)cfg->tick_us;
-    const hal_channel_t *ch[3] = {&sensors->hip[HAL_LEG_A], &sensors->hip[HAL_LEG_B], &sensors->imu_pitch};
-    uint32_t worst = FW_FAULT_NONE;
-    for (int i = 0; i < 3; i++) {
-        uint32_t f = check_channel(ch[i], stale_us);
-        if (f == FW_FAULT_SENSOR_INVALID) return f; /* invalid outranks stale */
-        if (f != FW_FAULT_NONE) worst = f;
-    }
-    if (!sensors->contact_valid) return FW_FAULT_SENSOR_INVALID;
-    if (worst != FW_FAULT_NONE) return worst;
-    if (sensors->drive_fault[HAL_LEG_A] != 0u || sensors->drive_fault[HAL_LEG_B] != 0u) return FW_FAULT_DRIVE;
+    const hal_channel_t *a = &sensors->hip[HAL_LEG_A], *b = &sensors->hip[HAL_LEG_B], *p = &sensors->imu_pitch;
+    if (!(channel_ok(a) && channel_ok(b) && channel_ok(p) && sensors->contact_valid)) return FW_FAULT_SENSOR_INVALID;
+    const uint64_t stale_us = (uint64_t)cfg->stale_limit_ticks * (uint64_t)cfg->tick_us;
+    if ((uint64_t)max_u32(max_u32(a->age_us, b->age_us), p->age_us) > stale_us) return FW_FAULT_SENSOR_STALE;
+    if ((sensors->drive_fault[HAL_LEG_A] | sensors->drive_fault[HAL_LEG_B]) != 0u) return FW_FAULT_DRIVE;
     return FW_FAULT_NONE;
 }
 
