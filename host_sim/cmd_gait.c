@@ -9,6 +9,7 @@
 #include "gait_io.h"
 #include "gait_opt.h"
 #include "gait_zd.h"
+#include "optval.h"
 
 static void usage(FILE *f)
 {
@@ -88,13 +89,7 @@ static int need(int i, int argc, char **argv)
 
 static double num(const char *opt, const char *s, double lo, double hi)
 {
-    char *e;
-    double x = strtod(s, &e);
-    if (e == s || *e || !(x >= lo && x <= hi)) {
-        fprintf(stderr, "biped-gait: %s '%s': expected a number in [%g, %g]\n", opt, s, lo, hi);
-        exit(2);
-    }
-    return x;
+    return optval_num_or_exit("biped-gait", opt, s, lo, hi);
 }
 
 int main(int argc, char **argv)

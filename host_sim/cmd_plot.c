@@ -4,11 +4,11 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "csvread.h"
+#include "optval.h"
 #include "plot_run.h"
 #include "svg.h"
 
@@ -43,24 +43,7 @@ static const char USAGE[] =
 
 /* ---- options ----------------------------------------------------------------------- */
 
-static int bad_arg(const char *opt, const char *val, const char *want)
-{
-    fprintf(stderr, "biped-plot: %s: '%s' is not %s (try --help)\n", opt, val ? val : "(missing)", want);
-    return 2;
-}
-
-static int num_arg(const char *opt, const char *val, double lo, double hi, double *out)
-{
-    char want[96];
-    snprintf(want, sizeof want, "a number in [%g, %g]", lo, hi);
-    if (val == NULL) return bad_arg(opt, val, want);
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(val, &end);
-    if (errno != 0 || end == val || *end != '\0' || !(v >= lo && v <= hi)) return bad_arg(opt, val, want);
-    *out = v;
-    return 0;
-}
+static const char PROG[] = "biped-plot"; /* for the messages */
 
 /* 0 ok, 1 help printed, 2 bad argument */
 static int parse(int argc, char **argv, plot_opts_t *o)
@@ -73,23 +56,22 @@ static int parse(int argc, char **argv, plot_opts_t *o)
             fputs(USAGE, stdout);
             return 1;
         } else if (strcmp(a, "-o") == 0) {
-            if (val == NULL || val[0] == '\0') rc = bad_arg(a, val, "a directory");
+            if (val == NULL || val[0] == '\0') rc = optval_bad(PROG, a, val, "a directory");
             o->dir = val;
         } else if (strcmp(a, "--from") == 0) {
-            rc = num_arg(a, val, -1e9, 1e9, &o->from_s);
+            rc = optval_num(PROG, a, val, -1e9, 1e9, &o->from_s);
         } else if (strcmp(a, "--to") == 0) {
-            rc = num_arg(a, val, -1e9, 1e9, &o->to_s);
+            rc = optval_num(PROG, a, val, -1e9, 1e9, &o->to_s);
         } else if (strcmp(a, "--every") == 0) {
-            if ((rc = num_arg(a, val, 1.0, 1e6, &ms)) == 0) o->every_s = 1e-3 * ms;
+            if ((rc = optval_num(PROG, a, val, 1.0, 1e6, &ms)) == 0) o->every_s = 1e-3 * ms;
         } else if (strcmp(a, "--r") == 0) {
-            rc = num_arg(a, val, 1e-3, 100.0, &o->r_m);
+            rc = optval_num(PROG, a, val, 1e-3, 100.0, &o->r_m);
         } else if (strcmp(a, "--l") == 0) {
-            rc = num_arg(a, val, 0.0, 100.0, &o->l_m);
+            rc = optval_num(PROG, a, val, 0.0, 100.0, &o->l_m);
         } else if (strcmp(a, "--umax") == 0) {
-            rc = num_arg(a, val, 0.0, 1e6, &o->umax_nm);
+            rc = optval_num(PROG, a, val, 0.0, 1e6, &o->umax_nm);
         } else if (a[0] == '-' && a[1] != '\0') {
-            fprintf(stderr, "biped-plot: unknown option '%s' (argument %d; try --help)\n", a, i);
-            return 2;
+            return optval_unknown(PROG, a, i);
         } else if (o->log == NULL) {
             o->log = a;
             continue;

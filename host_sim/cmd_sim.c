@@ -1,6 +1,5 @@
 /* cmd_sim.c - biped-sim: the fixed-point firmware walks the biped in the lockstep host simulator; per-step table, CSV log */
 /* SPDX-License-Identifier: MIT */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +7,7 @@
 #include <time.h>
 
 #include "gait_zd.h"
+#include "optval.h"
 #include "sim_init.h"
 #include "sim_report.h"
 #include "sim_walk.h"
@@ -92,31 +92,7 @@ typedef struct {
     int orbit_grid; /* 0: sim_init's own */
 } opts_t;
 
-static int bad_arg(const char *opt, const char *val, const char *want)
-{
-    fprintf(stderr, "biped-sim: %s: '%s' is not %s (try --help)\n", opt, val ? val : "(missing)", want);
-    return 2;
-}
-
-static int num(const char *opt, const char *val, double lo, double hi, double *out)
-{
-    char want[96];
-    snprintf(want, sizeof want, "a number in [%g, %g]", lo, hi);
-    if (val == NULL) return bad_arg(opt, val, want);
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(val, &end);
-    if (errno != 0 || end == val || *end != '\0' || !(v >= lo && v <= hi)) return bad_arg(opt, val, want);
-    *out = v;
-    return 0;
-}
-
-static int whole(const char *opt, const char *val, double lo, double hi, double *out)
-{
-    int rc = num(opt, val, lo, hi, out);
-    if (rc == 0 && *out != floor(*out)) return bad_arg(opt, val, "a whole number");
-    return rc;
-}
+static const char PROG[] = "biped-sim"; /* for the messages */
 
 /* The options without a value. Returns 1 if a is one of them. */
 static int flag(const char *a, opts_t *o)
@@ -130,18 +106,6 @@ static int flag(const char *a, opts_t *o)
     return 1;
 }
 
-static int choice(const char *opt, const char *val, const char *a, const char *b, int *out)
-{
-    if (val != NULL && strcmp(val, a) == 0) *out = 0;
-    else if (val != NULL && strcmp(val, b) == 0) *out = 1;
-    else {
-        char want[64];
-        snprintf(want, sizeof want, "'%s' or '%s'", a, b);
-        return bad_arg(opt, val, want);
-    }
-    return 0;
-}
-
 /* One option with its value. Returns 0, 2 (bad), or 3 (unknown option). */
 static int option(const char *a, const char *val, opts_t *o)
 {
@@ -149,61 +113,65 @@ static int option(const char *a, const char *val, opts_t *o)
     int c = 0, rc = 0;
     hal_sim_config_t *s = &o->w.sim;
     if (strcmp(a, "--steps") == 0) {
-        if ((rc = whole(a, val, 0, 1e6, &v)) == 0) s->max_steps = (uint32_t)v;
+        if ((rc = optval_whole(PROG, a, val, 0, 1e6, &v)) == 0) s->max_steps = (uint32_t)v;
     } else if (strcmp(a, "--duration") == 0) {
-        if ((rc = num(a, val, 1e-3, 1e5, &v)) == 0) s->max_duration_s = v, o->duration_given = true;
+        if ((rc = optval_num(PROG, a, val, 1e-3, 1e5, &v)) == 0) s->max_duration_s = v, o->duration_given = true;
     } else if (strcmp(a, "--gait") == 0) {
-        if (val == NULL || val[0] == '\0') rc = bad_arg(a, val, "default, book or a gait file");
+        if (val == NULL || val[0] == '\0') rc = optval_bad(PROG, a, val, "default, book or a gait file");
         o->gait_name = val;
     } else if (strcmp(a, "--controller") == 0) {
-        if ((rc = choice(a, val, "hzd", "ctc", &c)) == 0) o->w.fw.controller = c ? FW_CTL_CTC : FW_CTL_HZD;
+        if ((rc = optval_choice(PROG, a, val, "hzd", "ctc", &c)) == 0)
+            o->w.fw.controller = c ? FW_CTL_CTC : FW_CTL_HZD;
     } else if (strcmp(a, "--kp") == 0) {
-        if ((rc = num(a, val, 0, 10000, &v)) == 0) o->w.fw.kp_per_s2 = (q16_15_t)lround(ldexp(v, FX_F_Q16_15));
+        if ((rc = optval_num(PROG, a, val, 0, 10000, &v)) == 0)
+            o->w.fw.kp_per_s2 = (q16_15_t)lround(ldexp(v, FX_F_Q16_15));
     } else if (strcmp(a, "--kd") == 0) {
-        if ((rc = num(a, val, 0, 1000, &v)) == 0) o->w.fw.kd_per_s = (q16_15_t)lround(ldexp(v, FX_F_Q16_15));
+        if ((rc = optval_num(PROG, a, val, 0, 1000, &v)) == 0)
+            o->w.fw.kd_per_s = (q16_15_t)lround(ldexp(v, FX_F_Q16_15));
     } else if (strcmp(a, "--impact") == 0) {
-        if ((rc = choice(a, val, "contact", "theta", &c)) == 0)
+        if ((rc = optval_choice(PROG, a, val, "contact", "theta", &c)) == 0)
             s->plant.rule = c ? PLANT_RULE_THETA : PLANT_RULE_CONTACT, o->impact_given = true;
     } else if (strcmp(a, "--theta1d") == 0) {
-        if ((rc = num(a, val, 0.01, 1.5, &v)) == 0) s->plant.theta1d_rad = v, o->theta1d_given = true;
+        if ((rc = optval_num(PROG, a, val, 0.01, 1.5, &v)) == 0) s->plant.theta1d_rad = v, o->theta1d_given = true;
     } else if (strcmp(a, "--g") == 0) {
-        if ((rc = num(a, val, 0.1, 100, &v)) == 0) o->g_m_s2 = v;
+        if ((rc = optval_num(PROG, a, val, 0.1, 100, &v)) == 0) o->g_m_s2 = v;
     } else if (strcmp(a, "--dt") == 0) {
-        if ((rc = num(a, val, 1e-7, 1e-2, &v)) == 0) s->plant.h_s = v;
+        if ((rc = optval_num(PROG, a, val, 1e-7, 1e-2, &v)) == 0) s->plant.h_s = v;
     } else if (strcmp(a, "--rtol") == 0) {
-        if ((rc = num(a, val, 1e-14, 1e-2, &v)) == 0) s->plant.rtol = v;
+        if ((rc = optval_num(PROG, a, val, 1e-14, 1e-2, &v)) == 0) s->plant.rtol = v;
     } else if (strcmp(a, "--atol") == 0) {
-        if ((rc = num(a, val, 1e-16, 1e-2, &v)) == 0) s->plant.atol = v;
+        if ((rc = optval_num(PROG, a, val, 1e-16, 1e-2, &v)) == 0) s->plant.atol = v;
     } else if (strcmp(a, "--tick") == 0) {
-        if ((rc = whole(a, val, 100, 100000, &v)) == 0) o->w.tick_us = (uint32_t)v;
+        if ((rc = optval_whole(PROG, a, val, 100, 100000, &v)) == 0) o->w.tick_us = (uint32_t)v;
     } else if (strcmp(a, "--tick-sync") == 0) {
-        if ((rc = choice(a, val, "contact", "free", &c)) == 0)
+        if ((rc = optval_choice(PROG, a, val, "contact", "free", &c)) == 0)
             s->tick_sync = c ? HAL_SIM_TICK_FREE : HAL_SIM_TICK_CONTACT, o->sync_given = true;
     } else if (strcmp(a, "--wire") == 0) {
-        if ((rc = choice(a, val, "ideal", "can", &c)) == 0) s->can_wire = c != 0;
+        if ((rc = optval_choice(PROG, a, val, "ideal", "can", &c)) == 0) s->can_wire = c != 0;
     } else if (strcmp(a, "--clearance") == 0) {
-        if ((rc = choice(a, val, "phase", "plant", &c)) == 0) o->clr_plant = c != 0;
+        if ((rc = optval_choice(PROG, a, val, "phase", "plant", &c)) == 0) o->clr_plant = c != 0;
     } else if (strcmp(a, "--orbit-grid") == 0) {
-        if ((rc = whole(a, val, 10, 100000, &v)) == 0) o->orbit_grid = (int)v;
+        if ((rc = optval_whole(PROG, a, val, 10, 100000, &v)) == 0) o->orbit_grid = (int)v;
     } else if (strcmp(a, "--debounce") == 0) {
-        if ((rc = whole(a, val, 1, 100, &v)) == 0) o->w.fw.contact_debounce_ticks = (uint32_t)v;
+        if ((rc = optval_whole(PROG, a, val, 1, 100, &v)) == 0) o->w.fw.contact_debounce_ticks = (uint32_t)v;
     } else if (strcmp(a, "--perturb") == 0) {
-        if ((rc = num(a, val, -0.5, 0.5, &v)) == 0) o->perturb = v;
+        if ((rc = optval_num(PROG, a, val, -0.5, 0.5, &v)) == 0) o->perturb = v;
     } else if (strcmp(a, "--orbit-from") == 0) {
-        if ((rc = whole(a, val, 2, 1e6, &v)) == 0) o->orbit_from = (uint32_t)v;
+        if ((rc = optval_whole(PROG, a, val, 2, 1e6, &v)) == 0) o->orbit_from = (uint32_t)v;
     } else if (strcmp(a, "--log") == 0) {
-        if (val == NULL || val[0] == '\0') rc = bad_arg(a, val, "a file name");
+        if (val == NULL || val[0] == '\0') rc = optval_bad(PROG, a, val, "a file name");
         o->log_path = val;
     } else if (strcmp(a, "--noise") == 0) {
-        if ((rc = num(a, val, 0.0, 0.5, &v)) == 0) s->enc_noise_rad = s->imu_noise_rad = v;
+        if ((rc = optval_num(PROG, a, val, 0.0, 0.5, &v)) == 0) s->enc_noise_rad = s->imu_noise_rad = v;
     } else if (strcmp(a, "--seed") == 0) {
-        if ((rc = whole(a, val, 0, 9007199254740992.0, &v)) == 0) s->seed = (uint64_t)v;
+        if ((rc = optval_whole(PROG, a, val, 0, 9007199254740992.0, &v)) == 0) s->seed = (uint64_t)v;
     } else if (strcmp(a, "--inject") == 0) {
-        if (o->w.n_inj >= SIM_WALK_MAX_INJ) rc = bad_arg(a, val, "allowed: at most 8 injections");
+        if (o->w.n_inj >= SIM_WALK_MAX_INJ) rc = optval_bad(PROG, a, val, "allowed: at most 8 injections");
         else if (sim_inject_parse(val, &o->w.inj[o->w.n_inj]) != 0)
-            rc = bad_arg(a, val, "KIND@TICK with a tick >= 1 and KIND one of: imu-invalid imu-stale hip-a-invalid "
-                                 "hip-a-stale hip-b-invalid hip-b-stale contact-invalid contact-stale drive-a "
-                                 "drive-b deadline");
+            rc = optval_bad(PROG, a, val,
+                            "KIND@TICK with a tick >= 1 and KIND one of: imu-invalid imu-stale hip-a-invalid "
+                            "hip-a-stale hip-b-invalid hip-b-stale contact-invalid contact-stale drive-a "
+                            "drive-b deadline");
         else o->w.n_inj++;
     } else {
         return 3;
@@ -223,10 +191,7 @@ static int parse(int argc, char **argv, opts_t *o)
         }
         if (flag(a, o)) continue;
         int rc = option(a, val, o);
-        if (rc == 3) {
-            fprintf(stderr, "biped-sim: unknown option '%s' (argument %d; try --help)\n", a, i);
-            return 2;
-        }
+        if (rc == 3) return optval_unknown(PROG, a, i);
         if (rc != 0) return rc;
         i++; /* the option's value */
     }

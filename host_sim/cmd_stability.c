@@ -8,6 +8,7 @@
 #include "gait_io.h"
 #include "gait_stab.h"
 #include "gait_zd.h"
+#include "optval.h"
 
 static void usage(FILE *f)
 {
@@ -30,13 +31,7 @@ static void usage(FILE *f)
 
 static double num(const char *opt, const char *s, double lo, double hi)
 {
-    char *e;
-    double x = strtod(s, &e);
-    if (e == s || *e || !(x >= lo && x <= hi)) {
-        fprintf(stderr, "biped-stability: %s '%s': expected a number in [%g, %g]\n", opt, s, lo, hi);
-        exit(2);
-    }
-    return x;
+    return optval_num_or_exit("biped-stability", opt, s, lo, hi);
 }
 
 static const char *arg(int *i, int argc, char **argv)
