@@ -11,6 +11,7 @@
 
 #include "ctl.h"
 #include "gaits.h"
+#include "testutil.h"
 
 #define P29 (1.0 / 536870912.0) /* 2^-29 */
 #define P28 (2.0 * P29)
@@ -43,7 +44,7 @@ static void ref_bezier(const double *a, int m, double s, double *b, double *db, 
     }
 }
 
-static double urand(double lo, double hi) { return lo + (hi - lo) * ((double)rand() / (double)RAND_MAX); }
+static double urand(double lo, double hi) { return test_urand_libc(lo, hi); }
 
 /*
  * Error bounds from the arithmetic (each rounding at most 1/2 LSB; a lerp is a convex

@@ -15,6 +15,7 @@
 #include "model.h"
 #include "model_fx.h"
 #include "ref_ctl.h"
+#include "testutil.h"
 
 #define P29 (1.0 / 536870912.0)
 #define P30 (0.5 * P29)
@@ -25,7 +26,7 @@
 
 static const ctl_gains_t GAINS = {FX_Q16_15(100.0), FX_Q16_15(20.0)};
 
-static double urand(double lo, double hi) { return lo + (hi - lo) * ((double)rand() / (double)RAND_MAX); }
+static double urand(double lo, double hi) { return test_urand_libc(lo, hi); }
 
 /* The firmware gait as the reference sees it: the same (already rounded) numbers. */
 static ref_gait_t ref_gait_of(const gait_fx_t *g)
@@ -204,17 +205,9 @@ static gait_fx_t singular_gait(double q[3])
     q[0] = rg.theta1_plus_rad + 0.5 / sp;
     q[1] = b1[0];
     q[2] = b0[0];
-    double r[3][2];
-    for (int j = 0; j < 2; j++) {
-        double b[3] = {j == 0 ? -1.0 : 0.0, j == 1 ? -1.0 : 0.0, 1.0}, x[3];
-        model_solve_D(&MODEL_PARAMS_DEFAULT, q, b, x);
-        for (int i = 0; i < 3; i++) r[i][j] = x[i];
-    }
-    double A = r[0][0] * r[1][1] - r[0][1] * r[1][0];
-    double B = r[2][0] * r[0][1] - r[2][1] * r[0][0];
-    double C = r[2][0] * r[1][1] - r[2][1] * r[1][0];
-    double h0 = -C * A / (A * A + B * B), h1 = -C * B / (A * A + B * B);
-    double slope[2] = {-h0 / sp, -h1 / sp}, mid[2] = {q[2], q[1]};
+    double h[2];
+    test_singular_h(q, h);
+    double slope[2] = {-h[0] / sp, -h[1] / sp}, mid[2] = {q[2], q[1]};
     assert_true(fabs(slope[0]) < 20.0 && fabs(slope[1]) < 20.0); /* inside Q5.26 */
     g.degree = 3;
     for (int k = 0; k < 2; k++)

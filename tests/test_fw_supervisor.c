@@ -14,6 +14,7 @@
 #include "gaits.h"
 #include "hal.h"
 #include "model.h"
+#include "testutil.h"
 
 #define P29 (1.0 / 536870912.0)
 #define P26 (8.0 * P29)
@@ -378,16 +379,8 @@ static gait_fx_t singular_gait(double q[3], double dq[3])
 {
     gait_fx_t g = GAIT_BOOK;
     gait_state(0.5, q, dq);
-    double r[3][2];
-    for (int j = 0; j < 2; j++) {
-        double b[3] = {j == 0 ? -1.0 : 0.0, j == 1 ? -1.0 : 0.0, 1.0}, x[3];
-        model_solve_D(&MODEL_PARAMS_DEFAULT, q, b, x);
-        for (int i = 0; i < 3; i++) r[i][j] = x[i];
-    }
-    double A = r[0][0] * r[1][1] - r[0][1] * r[1][0];
-    double B = r[2][0] * r[0][1] - r[2][1] * r[0][0];
-    double C = r[2][0] * r[1][1] - r[2][1] * r[1][0];
-    double h[2] = {-C * A / (A * A + B * B), -C * B / (A * A + B * B)};
+    double h[2];
+    test_singular_h(q, h);
     double sp = g.ds_dtheta1_per_rad * P26, mid[2] = {q[2], q[1]};
     g.degree = 3;
     for (int k = 0; k < 2; k++) {

@@ -10,19 +10,14 @@
 #include <cmocka.h>
 
 #include "fx.h"
+#include "testutil.h"
 
 /* The references use the host's 128-bit integers (GCC and Clang on x86-64). */
 __extension__ typedef __int128 i128;
 
 /* splitmix64: small, fixed-seed PRNG so every run tests the same values. */
 static uint64_t rng_state = 0x9e3779b97f4a7c15u;
-static uint64_t rng_next(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15u);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    return z ^ (z >> 31);
-}
+static uint64_t rng_next(void) { return test_splitmix64(&rng_state); }
 /* A random int32 that hits the edges often: 1/8 of draws are INT32_MIN/MAX/0/+-1. */
 static int32_t rng_i32(void)
 {

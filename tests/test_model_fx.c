@@ -12,18 +12,13 @@
 
 #include "model.h"
 #include "model_fx.h"
+#include "testutil.h"
 
 #define N_STATES 100000
 
 /* splitmix64, fixed seed */
 static uint64_t rng_state = 0x243f6a8885a308d3u;
-static uint64_t rng_next(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15u);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    return z ^ (z >> 31);
-}
+static uint64_t rng_next(void) { return test_splitmix64(&rng_state); }
 /* uniform in [-a, a] */
 static double rng_sym(double a) { return a * (2.0 * (double)(rng_next() >> 11) * 0x1.0p-53 - 1.0); }
 

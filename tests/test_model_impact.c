@@ -10,23 +10,10 @@
 #include <cmocka.h>
 
 #include "model.h"
-
-/* |a - b| <= tol in double (cmocka's assert_float_equal works in float). */
-#define assert_near(a, b, tol)                                                                        \
-    do {                                                                                              \
-        const double a_ = (a), b_ = (b), t_ = (tol);                                                  \
-        if (!(fabs(a_ - b_) <= t_)) fail_msg("%s = %.17g, %s = %.17g: differ by %.3g > %.3g", #a, a_, #b, b_, \
-                                             fabs(a_ - b_), t_);                                     \
-    } while (0)
+#include "testutil.h"
 
 static uint64_t rng_state = 0x2545f4914f6cdd1du;
-static double urand(double lo, double hi)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 7;
-    rng_state ^= rng_state << 17;
-    return lo + (hi - lo) * (double)(rng_state >> 11) * 0x1.0p-53;
-}
+static double urand(double lo, double hi) { return test_urand_xorshift(&rng_state, lo, hi); }
 
 /* A pre-impact state: swing foot on the ground in front (theta2 = -theta1, theta1 > 0),
  * any torso angle and any velocities. */
