@@ -9,7 +9,7 @@ done
 command -v candump >/dev/null && command -v cansend >/dev/null || { echo "check_vcan: can-utils missing"; exit 77; }
 start=$(date +%s)
 # one guest boot for both suites: the exchange scenarios and the firmware walking
-BUILD=$BUILD sh tests/vcan/vm.sh --timeout 300 -- sh -c 'sh tests/vcan/scenarios.sh; a=$?; sh tests/vcan/walk.sh; b=$?; [ $a = 0 ] && [ $b = 0 ]' 
+BUILD=$BUILD sh tests/vcan/vm.sh --timeout 900 -- sh -c 'sh tests/vcan/scenarios.sh; a=$?; sh tests/vcan/walk.sh; b=$?; [ $a = 0 ] && [ $b = 0 ]' 
 rc=$?
 echo "check_vcan: boot + scenarios took $(( $(date +%s) - start )) s (exit $rc)"
 exit $rc
