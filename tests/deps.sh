@@ -2,7 +2,8 @@
 # deps.sh - install the Debian packages the build and the tests need (only the missing ones, quietly)
 set -u
 PKGS="make gcc clang libclang-rt-14-dev libcmocka-dev libnlopt-dev gcc-arm-none-eabi binutils-arm-none-eabi
-qemu-system-arm qemu-system-x86 can-utils busybox-static cpio iproute2 kmod"
+qemu-system-arm qemu-system-x86 can-utils busybox-static cpio iproute2 kmod
+gcc-riscv64-unknown-elf binutils-riscv64-unknown-elf qemu-system-misc"
 # tests/check_deps.sh replaces the list to exercise the missing-package paths
 [ -n "${BIPED_DEPS_PKGS:-}" ] && PKGS=$BIPED_DEPS_PKGS
 missing=""

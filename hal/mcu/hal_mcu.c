@@ -1,20 +1,17 @@
-/* hal_mcu.c - the MCU backend of hal.h: SysTick control tick, time, sensor snapshot, torque latch, faults */
+/* hal_mcu.c - the MCU backend of hal.h: control tick (mcu_tick.h: SysTick or CLINT), time, sensor snapshot, torque latch, faults */
 /* SPDX-License-Identifier: MIT */
 #include "hal_mcu.h"
 
 #include "mcu_board.h"
 #include "mcu_regs.h"
+#include "mcu_tick.h"
 #include "semihost.h"
 
-void SysTick_Handler(void);
-
-static volatile uint32_t s_ticks;  /* written by SysTick_Handler only */
+static volatile uint32_t s_ticks;  /* written by hal_mcu_on_tick (the timer interrupt) only */
 static uint32_t s_seen;            /* tick count at the last hal_wait_next_tick return */
 static uint32_t s_missed;          /* ticks that came before hal_wait_next_tick was called */
 static uint32_t s_tick_limit;      /* 0 = unlimited */
 static uint32_t s_period_us;
-static uint32_t s_reload;          /* SysTick RVR: cycles per tick - 1 */
-static uint32_t s_cycles_per_us;
 static uint64_t s_last_now_us;     /* for the never-decreasing guarantee */
 static bool s_started;
 static bool s_enabled;
@@ -24,23 +21,17 @@ static q9_22_t s_torque_nm[HAL_NLEGS];
 static uint32_t s_faults;
 static hal_fault_t s_last_fault;
 
-void SysTick_Handler(void)
+void hal_mcu_on_tick(void)
 {
     s_ticks = s_ticks + 1u;
 }
 
 hal_err_t hal_init(uint32_t tick_period_us)
 {
-    const uint32_t hz = mcu_board_cpu_hz();
-    if (tick_period_us < 100u || tick_period_us > 100000u || hz < 1000000u)
+    if (tick_period_us < 100u || tick_period_us > 100000u || !mcu_tick_period_ok(tick_period_us))
         return HAL_ERR_ARG;
-    const uint32_t cyc_us = hz / 1000000u;
-    if ((uint64_t)cyc_us * tick_period_us - 1u > MCU_SYST_MAX)
-        return HAL_ERR_ARG; /* does not fit the 24-bit SysTick */
-    MCU_SYST_CSR = 0u;
-    s_cycles_per_us = cyc_us;
+    mcu_irq_disable();
     s_period_us = tick_period_us;
-    s_reload = cyc_us * tick_period_us - 1u;
     s_ticks = 0u;
     s_seen = 0u;
     s_missed = 0u;
@@ -48,33 +39,27 @@ hal_err_t hal_init(uint32_t tick_period_us)
     s_enabled = false;
     s_torque_nm[HAL_LEG_A] = 0;
     s_torque_nm[HAL_LEG_B] = 0;
-    MCU_SCB_SHPR3 = (MCU_SCB_SHPR3 & 0x00FFFFFFu) | (0x80u << 24); /* SysTick mid priority */
-    MCU_SYST_RVR = s_reload;
-    MCU_SYST_CVR = 0u; /* any write clears it; the count starts at RVR */
-    MCU_SYST_CSR = MCU_SYST_CSR_CLKSOURCE | MCU_SYST_CSR_TICKINT | MCU_SYST_CSR_ENABLE;
+    mcu_tick_start(tick_period_us);
     s_started = true;
     mcu_irq_enable();
     return HAL_OK;
 }
 
-/* Ticks and the SysTick value read as one consistent pair. A tick whose interrupt is still
- * pending (called with interrupts masked) is counted from the pending bit. */
+/* Ticks and the timer's phase read as one consistent pair. A tick whose interrupt is still
+ * pending (called with interrupts masked) is counted from the pending flag. */
 uint64_t hal_time_now_us(void)
 {
     if (!s_started)
         return 0u;
-    uint32_t t, cvr, pend;
+    uint32_t t, in_tick_us;
+    bool pend;
     unsigned tries = 0;
     do {
         t = s_ticks;
-        cvr = MCU_SYST_CVR;
-        pend = MCU_SCB_ICSR & MCU_SCB_ICSR_PENDSTSET;
+        in_tick_us = mcu_tick_phase_us(&pend);
     } while (t != s_ticks && ++tries < 4u);
-    if (cvr > s_reload)
-        cvr = s_reload; /* the first read after enabling returns 0 .. guard anyway */
-    const uint32_t in_tick_us = (s_reload - cvr) / s_cycles_per_us;
     uint64_t now = (uint64_t)t * s_period_us + in_tick_us;
-    if (pend != 0u && in_tick_us < s_period_us / 2u)
+    if (pend && in_tick_us < s_period_us / 2u)
         now += s_period_us; /* wrapped, interrupt not yet taken */
     if (now < s_last_now_us)
         now = s_last_now_us;
@@ -97,7 +82,7 @@ hal_err_t hal_wait_next_tick(void)
         unsigned guard = 0;
         mcu_irq_disable();
         while (s_ticks == s_seen && ++guard < 1000000u) {
-            mcu_wfi();        /* wakes on the pending SysTick even while masked */
+            mcu_wfi();        /* wakes on the pending tick even while masked */
             mcu_irq_enable(); /* let the handler run, then test again masked */
             mcu_dsb_isb();
             mcu_irq_disable();

@@ -10,17 +10,19 @@
 
 /*
  * The MCU backend of hal.h (hal/mcu/hal_mcu.c):
- *  - SysTick, from the core clock, interrupts at the control rate; the handler counts ticks.
+ *  - The control tick (mcu_tick.h): SysTick from the core clock on Cortex-M, the CLINT machine
+ *    timer (mtime/mtimecmp) on RISC-V, interrupts at the control rate; the handler counts ticks.
  *    hal_wait_next_tick() sleeps in wfi until the count moves; it returns HAL_ERR_TIMEOUT when
  *    the tick had already come before the call (the previous step overran its period).
- *  - hal_time_now_us() = ticks * period + the part of the period SysTick has counted down.
+ *  - hal_time_now_us() = ticks * period + the part of the period the timer has counted.
  *  - Sensors and torques: the backend holds one sensor snapshot and one torque latch. On the
  *    emulator the test images fill the snapshot with hal_mcu_set_sensors() (processor in the
  *    loop); on a board the drive link (bxCAN replies, hal/mcu/bxcan.c) is where it would be
  *    filled, which is not wired up yet (docs/mcu.md). Until a snapshot is set every channel
  *    reads valid = false.
  * The period must satisfy cpu_hz / 1e6 * period_us <= 2^24 (SysTick is 24 bits): at 168 MHz
- * the longest period is 99864 us; hal_init() returns HAL_ERR_ARG beyond.
+ * the longest period is 99864 us; hal_init() returns HAL_ERR_ARG beyond. The CLINT's 64-bit
+ * mtime makes any period of 100 .. 100000 us.
  */
 
 /* Replace the sensor snapshot hal_read_sensors() returns. */

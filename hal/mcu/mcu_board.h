@@ -8,24 +8,29 @@
 /*
  * One board file is linked per image (hal/mcu/board_<board>.c):
  *   board_stm32f405.c  STM32F405 (Cortex-M4F), QEMU netduinoplus2 and the real chip;
- *   board_mps2.c       Arm MPS2 AN385 (Cortex-M3, no FPU), QEMU mps2-an385.
+ *   board_mps2.c       Arm MPS2 AN385 (Cortex-M3, no FPU), QEMU mps2-an385;
+ *   board_virt.c       QEMU's RISC-V `virt` machine (rv32imac, no FPU), CLINT machine timer.
  * MCU_EMULATED (set by linker/mcu.mk for the QEMU images) skips what QEMU does not model:
  * netduinoplus2's RCC is a stub that reads 0, so waiting for HSERDY/PLLRDY would never end.
  */
 
-/* Core clock after mcu_board_init() (Hz); SysTick runs from it. */
+/* Core clock after mcu_board_init() (Hz); SysTick runs from it (Cortex-M). */
 uint32_t mcu_board_cpu_hz(void);
 /* Clocks, flash wait states, pins. Called by Reset_Handler before main(). */
 void mcu_board_init(void);
 /* Torque off now: called from fault handlers, so it must not block, wait or fault. */
 void mcu_board_drives_off(void);
-/* Number of external interrupt lines of the part (size of the vector table). */
+/* Cortex-M: number of external interrupt lines of the part (size of the vector table).
+ * RISC-V: where the CLINT is and the rate its mtime counts at (tick_clint.c). */
 #if defined(MCU_BOARD_STM32F405)
 #define MCU_BOARD_NUM_IRQ 82
 #elif defined(MCU_BOARD_MPS2)
 #define MCU_BOARD_NUM_IRQ 32
+#elif defined(MCU_BOARD_VIRT)
+#define MCU_BOARD_CLINT_BASE 0x02000000u /* QEMU virt: hw/riscv/virt.c VIRT_CLINT */
+#define MCU_BOARD_MTIME_HZ 10000000u     /* RISCV_ACLINT_DEFAULT_TIMEBASE_FREQ */
 #else
-#error "define MCU_BOARD_STM32F405 or MCU_BOARD_MPS2 (linker/mcu.mk does)"
+#error "define MCU_BOARD_STM32F405, MCU_BOARD_MPS2 or MCU_BOARD_VIRT (linker/mcu.mk does)"
 #endif
 
 #endif /* MCU_BOARD_H */

@@ -1,4 +1,4 @@
-/* mcu_regs.h - the few Cortex-M core registers the MCU backend uses (SysTick, SCB, NVIC), as volatile pointers */
+/* mcu_regs.h - the few core registers and instructions the MCU backend uses: Cortex-M (SysTick, SCB, NVIC) or RISC-V (mcu_regs_rv32.h) */
 /* SPDX-License-Identifier: MIT */
 #ifndef MCU_REGS_H
 #define MCU_REGS_H
@@ -6,6 +6,10 @@
 #include <stdint.h>
 
 #define MCU_REG32(addr) (*(volatile uint32_t *)(uintptr_t)(addr))
+
+#if defined(__riscv)
+#include "mcu_regs_rv32.h"
+#else
 
 /* SysTick, ARMv7-M ARM B3.3 */
 #define MCU_SYST_CSR MCU_REG32(0xE000E010u) /* control and status */
@@ -44,5 +48,7 @@ static inline void mcu_wfi(void)
 {
     __asm__ volatile("wfi" ::: "memory");
 }
+
+#endif /* __riscv */
 
 #endif /* MCU_REGS_H */

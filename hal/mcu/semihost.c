@@ -1,4 +1,4 @@
-/* semihost.c - ARM semihosting calls and our own integer formatting (no printf, no C library) */
+/* semihost.c - semihosting calls (ARM bkpt, RISC-V ebreak sequence) and our own integer formatting (no printf, no C library) */
 /* SPDX-License-Identifier: MIT */
 #include "semihost.h"
 
@@ -10,7 +10,33 @@
 #define SH_SYS_EXIT_EXTENDED 0x20
 #define SH_ADP_STOPPED_APPLICATION_EXIT 0x20026u
 
-#ifdef MCU_SEMIHOST
+#if defined(MCU_SEMIHOST) && defined(__riscv)
+/*
+ * RISC-V semihosting (RISC-V semihosting spec 1.0, as QEMU implements it): a0 = operation,
+ * a1 = argument block, and the three uncompressed instructions slli x0,x0,0x1f; ebreak;
+ * srai x0,x0,7 - QEMU only treats the ebreak as a call when both neighbours are on its page,
+ * so the sequence starts a 16-byte aligned function of its own (never split by a page).
+ */
+int32_t mcu_semihost_trap(int32_t op, const void *arg);
+__asm__(".section .text.mcu_semihost_trap, \"ax\", @progbits\n"
+        ".balign 16\n"
+        ".globl mcu_semihost_trap\n"
+        ".type mcu_semihost_trap, @function\n"
+        "mcu_semihost_trap:\n"
+        ".option push\n"
+        ".option norvc\n"
+        "slli x0, x0, 0x1f\n"
+        "ebreak\n"
+        "srai x0, x0, 7\n"
+        "ret\n"
+        ".option pop\n"
+        ".size mcu_semihost_trap, . - mcu_semihost_trap\n"
+        ".text\n");
+static int32_t sh_call(int32_t op, const void *arg)
+{
+    return mcu_semihost_trap(op, arg);
+}
+#elif defined(MCU_SEMIHOST)
 /* r0 = operation, r1 = argument block; `bkpt 0xab` in Thumb state. */
 static int32_t sh_call(int32_t op, const void *arg)
 {

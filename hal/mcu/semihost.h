@@ -1,4 +1,4 @@
-/* semihost.h - ARM semihosting: text output (SYS_WRITE0), exit with a status (SYS_EXIT_EXTENDED), number formatting */
+/* semihost.h - ARM and RISC-V semihosting: text output (SYS_WRITE0), exit with a status (SYS_EXIT_EXTENDED), number formatting */
 /* SPDX-License-Identifier: MIT */
 #ifndef SEMIHOST_H
 #define SEMIHOST_H
@@ -7,9 +7,11 @@
 
 /*
  * Semihosting traps to the debugger (QEMU with -semihosting-config enable=on, or openocd with
- * `arm semihosting enable`) through `bkpt 0xab`. Without a debugger attached the bkpt is a
- * HardFault: on a free-running real board, build without MCU_SEMIHOST (the calls compile to
- * nothing and semihost_exit() parks the core in a wfi loop).
+ * `arm semihosting enable`) through `bkpt 0xab` on Cortex-M, or the `slli; ebreak; srai`
+ * sequence on RISC-V (same operation numbers and argument blocks). Without a debugger attached
+ * the bkpt is a HardFault (the ebreak a breakpoint trap): on a free-running real board, build
+ * without MCU_SEMIHOST (the calls compile to nothing and semihost_exit() parks the core in a
+ * wfi loop).
  *
  * No C library: the number formatting is ours, no printf. Every function is bounded.
  */

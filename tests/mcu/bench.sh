@@ -1,5 +1,5 @@
 #!/bin/sh
-# bench.sh - exact instruction counts per control step on the emulated M4F and M3 (icount TCG plugin), fixed point vs float/double twin
+# bench.sh - exact instruction counts per control step on the emulated M4F, M3 and RV32 (icount TCG plugin), fixed point vs float/double twin
 set -u
 BUILD=${BUILD:-build}
 PLUGIN="$BUILD/mcu/libicount.so"
@@ -38,12 +38,17 @@ printf '%-44s %-4s %8s %8s %10s %5s\n' "what" "core" "min" "max" "mean" "calls"
 : >"$tmp/max"
 row "model_fx_qddot (fixed point)" m4f bench_qddot
 row "model_fx_qddot (fixed point)" m3 bench_qddot
+row "model_fx_qddot (fixed point)" rv32 bench_qddot
 row "fw_step, ticks in WALK (fixed point)" m4f bench_fw tag
 row "fw_step, ticks in WALK (fixed point)" m3 bench_fw tag
+row "fw_step, ticks in WALK (fixed point)" rv32 bench_fw tag
 row "fw_step, every tick of the trace" m4f bench_fw
 row "fw_step, every tick of the trace" m3 bench_fw
+row "fw_step, every tick of the trace" rv32 bench_fw
 row "ref_ctl twin, float (FPv4-SP hardware)" m4f bench_ref
 row "ref_ctl twin, double (software, libgcc)" m3 bench_ref
+row "ref_ctl twin, double (software, libgcc)" rv32 bench_ref
+row "ref_ctl twin, float (software, libgcc)" rv32 bench_ref_f
 
 ratio() { # $1 label, $2 num, $3 den
     [ -n "$2" ] && [ -n "$3" ] && [ "$3" -gt 0 ] && awk -v a="$2" -v b="$3" -v l="$1" 'BEGIN { printf "%-60s %6.1fx\n", l, a / b }'
@@ -55,8 +60,15 @@ mratio() { [ -n "$2" ] && [ -n "$3" ] && awk -v a="$2" -v b="$3" -v l="$1" 'BEGI
 mratio "ratio M3: soft-double twin / fixed-point step (mean)" "$(meanof m3 bench_ref)" "$(meanof m3 bench_fw)"
 ratio "ratio M4F: hardware-float twin / fixed-point step" "$rf4" "$fx4"
 ratio "ratio fixed-point step: M3 / M4F" "$fx3" "$fx4"
+fxr=$(maxof rv32 bench_fw); rfr=$(maxof rv32 bench_ref); rffr=$(maxof rv32 bench_ref_f)
+ratio "ratio RV32: soft-double twin / fixed-point step (worst case)" "$rfr" "$fxr"
+mratio "ratio RV32: soft-double twin / fixed-point step (mean)" "$(meanof rv32 bench_ref)" "$(meanof rv32 bench_fw)"
+ratio "ratio RV32: soft-float twin / fixed-point step (worst case)" "$rffr" "$fxr"
+mratio "ratio RV32: soft-float twin / fixed-point step (mean)" "$(meanof rv32 bench_ref_f)" "$(meanof rv32 bench_fw)"
+ratio "ratio fixed-point step: RV32 / M3" "$fxr" "$fx3"
 q4=$(maxof m4f bench_qddot); q3=$(maxof m3 bench_qddot)
 ratio "ratio model_fx_qddot: M3 / M4F" "$q3" "$q4"
+ratio "ratio model_fx_qddot: RV32 / M3" "$(maxof rv32 bench_qddot)" "$q3"
 if [ -n "$fx4" ]; then
     verdict=FAIL; [ "$fx4" -le 800 ] && verdict=ok
     echo "goal: full fixed-point step on M4F <= 800 instructions: $fx4 ($verdict)"
@@ -70,7 +82,7 @@ else
 fi
 
 # where fw_step spends its instructions: self counts per function over all the trace's windows
-for v in m4f m3; do
+for v in m4f m3 rv32; do
     log="$tmp/$v-bench_fw.log"; [ -f "$log" ] || continue
     n=$(awk '$1 == "icount" && $2 == "window" && $3 > 0 { n++ } END { print n + 0 }' "$log")
     echo "profile fw_step $v: top 10 functions by instructions (self, summed over $n ticks; per tick = sum / $n)"
@@ -96,3 +108,21 @@ for v in m4f m3; do
         END { for (f in seen) if (um[f] + ml[f] + lm[f] + dv[f] + sm[f] > 0)
                   printf "  %s %-28s %3d %3d %3d %3d %3d\n", v, f, sm[f], um[f], ml[f], lm[f], dv[f] }' | sort
 done
+# RV32 (rv32imac: mul, mulh, mulhu, mulhsu; no 64-bit multiply or divide instruction): the
+# products per function, and calls of libgcc's 64-bit multiply/divide routines
+echo "hot-path multiplies rv32 (objdump of bench_fw): function: mul mulh mulhu mulhsu jal-muldi3 jal-divdi3/udivdi3/moddi3"
+elf="$BUILD/mcu/rv32/bench_fw.elf"
+if [ -f "$elf" ]; then
+    riscv64-unknown-elf-objdump -d --no-show-raw-insn "$elf" | awk '
+        /^[0-9a-f]+ <[^>]+>:$/ { fn = $2; gsub(/[<>:]/, "", fn); next }
+        fn ~ /^(fx_|model_fx|fw_|ctl_|hzd_|gait_|bez)/ {
+            if ($2 == "mul") m[fn]++
+            else if ($2 == "mulh") mh[fn]++
+            else if ($2 == "mulhu") mhu[fn]++
+            else if ($2 == "mulhsu") mhsu[fn]++
+            else if (($2 == "jal" || $2 == "j") && $0 ~ /<__muldi3>/) lm[fn]++
+            else if (($2 == "jal" || $2 == "j") && $0 ~ /<__(u?divdi3|u?moddi3)>/) dv[fn]++
+            seen[fn] = 1 }
+        END { for (f in seen) if (m[f] + mh[f] + mhu[f] + mhsu[f] + lm[f] + dv[f] > 0)
+                  printf "  rv32 %-28s %3d %3d %3d %3d %3d %3d\n", f, m[f], mh[f], mhu[f], mhsu[f], lm[f], dv[f] }' | sort
+fi

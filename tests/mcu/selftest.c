@@ -1,4 +1,4 @@
-/* selftest.c - MCU image that checks the startup and the HAL backend on the emulator: .data/.bss, FPU, SysTick ticks, time */
+/* selftest.c - MCU image that checks the startup and the HAL backend on the emulator: .data/.bss, FPU, control ticks (SysTick or CLINT), time */
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 

@@ -1,0 +1,72 @@
+/* startup_rv32.c - our RISC-V startup after start_rv32.S: Reset_Handler (.data copy, .bss zero), the machine trap handler (tick, fault reporting) */
+/* SPDX-License-Identifier: MIT */
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "mcu_board.h"
+#include "mcu_regs.h"
+#include "mcu_tick.h"
+#include "semihost.h"
+
+/* Linker symbols (linker/sections_rv32.ld). Only their addresses mean anything. */
+extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[];
+
+int main(void);
+void Reset_Handler(void) __attribute__((noreturn));
+void mcu_trap_handler(void);
+void mcu_fault_handler(uint32_t mcause) __attribute__((noreturn));
+
+static bool s_in_fault;
+
+/* Any trap but the machine timer: torque off first, then say which one and exit 100 + mcause
+ * (exceptions, mcause 0..15) or 116 + the interrupt number (an interrupt nobody enabled).
+ * A second fault while reporting (e.g. semihosting missing: its ebreak is a breakpoint trap)
+ * does not report again: it parks the core with every interrupt source off. */
+void mcu_fault_handler(uint32_t mcause)
+{
+    mcu_board_drives_off();
+    if (s_in_fault) {
+        mcu_csr_mie_clear(0xFFFFFFFFu);
+        for (;;)
+            mcu_wfi();
+    }
+    s_in_fault = true;
+    const bool irq = (mcause & MCU_MCAUSE_INTERRUPT) != 0u;
+    const uint32_t code = mcause & MCU_MCAUSE_CODE_MASK;
+    semihost_puts(irq ? "FAULT: interrupt " : "FAULT: mcause ");
+    semihost_put_u32(code);
+    semihost_puts(" mepc=");
+    semihost_put_hex32(mcu_csr_mepc());
+    semihost_puts(" mtval=");
+    semihost_put_hex32(mcu_csr_mtval());
+    semihost_puts("\n");
+    semihost_exit((int32_t)((irq ? 116u : 100u) + (code & 0xFu)));
+}
+
+/* mtvec (direct mode, 4-byte aligned). The interrupt attribute saves every register the
+ * handler and its callees may use and returns with mret. Interrupts stay masked inside
+ * (mstatus.MIE is cleared on entry), so it does not nest; a fault inside it traps again. */
+__attribute__((interrupt("machine"), aligned(4))) void mcu_trap_handler(void)
+{
+    const uint32_t mcause = mcu_csr_mcause();
+    if (mcause == (MCU_MCAUSE_INTERRUPT | MCU_IRQ_M_TIMER)) {
+        mcu_tick_isr();
+        return;
+    }
+    mcu_fault_handler(mcause);
+}
+
+void Reset_Handler(void)
+{
+    /* volatile pointers: GCC must not turn these loops into memcpy/memset calls (-nostdlib) */
+    volatile uint32_t *src = _sidata;
+    volatile uint32_t *dst = _sdata;
+    while (dst < (volatile uint32_t *)_edata)
+        *dst++ = *src++;
+    for (dst = _sbss; dst < (volatile uint32_t *)_ebss;)
+        *dst++ = 0u;
+    mcu_board_init();
+    const int status = main();
+    mcu_board_drives_off();
+    semihost_exit(status);
+}
