@@ -1,5 +1,5 @@
 #!/bin/sh
-# check_mcu_rv32.sh - the RISC-V rv32imac target on QEMU virt: startup/HAL selftest, fault handler, PIL bit for bit with the host, control loop, budgets (symbols, sizes, stack)
+# check_mcu_rv32.sh - the RISC-V rv32imac target on QEMU virt: startup/HAL selftest, fault handler, PIL bit for bit with the host, control loop, budgets (symbols, sizes, stack), counts
 set -u
 BUILD=${BUILD:-build}
 M=$BUILD/mcu/rv32
@@ -20,6 +20,12 @@ echo "rv32 faulttest: $(echo "$out" | tail -n 1) (exit $rc)"
 if [ $rc -ne 102 ] || ! echo "$out" | grep -q '^FAULT: mcause 2 mepc=0x8'; then
     echo "FAIL: rv32 trap handler: want exit 102 and 'FAULT: mcause 2 mepc=0x8...', got exit $rc"; fail=1
 fi
+# a hung guest is killed: without semihosting the first output call is a breakpoint trap, the
+# handler's own report traps again and parks the core; timeout must end the run (124)
+out=$(timeout 3 qemu-system-riscv32 -M virt -bios none -display none -monitor none -serial none \
+      -kernel "$M/faulttest.elf" </dev/null 2>&1); rc=$?
+echo "rv32 faulttest without semihosting: parked, killed by timeout (exit $rc)"
+[ $rc -eq 124 ] || { echo "FAIL: rv32 faulttest without semihosting: want the timeout's 124, got $rc"; fail=1; }
 
 # 2. processor in the loop: the same generated vectors as the Cortex-M images, every output bit for bit
 expect_pass() { # $1 image, $2 vector file, $3 summary prefix
@@ -86,7 +92,7 @@ if [ -f "$M/control.elf" ]; then
     echo "rv32 control.elf: flash (text+data) $(( $1 + $2 )) B, RAM (data+bss+stack) $(( $2 + $3 )) B (of which stack region $stk B)"
 fi
 
-# 6. worst-case stack. RISC-V has no hardware exception frame: the trap handler saves the
+# 6. worst-case stack (static), and the stack actually used (startup paints the free stack) RISC-V has no hardware exception frame: the trap handler saves the
 # registers in its own frame (interrupt attribute, counted in its .su). Interrupts do not nest
 # (mstatus.MIE is 0 in the handler), but a fault inside the tick handler traps again, and a
 # fault while reporting once more: main path + 3 x the trap handler's worst case.
@@ -108,4 +114,35 @@ stack_check() { # $1 image, $2 step function [, $3 loop function]
 }
 if [ -f "$M/bench_fw.elf" ]; then stack_check bench_fw fw_step; else stack_check bench_qddot model_fx_qddot; fi
 stack_check control fw_step fw_run
+# measured <= static: the deepest painted word the image saw against the analysis of that image
+peak_check() { # $1 image, $2 output line prefix, $3 trap handlers to add to the main path [, qemu args]
+    img=$1; pre=$2; ntrap=$3; shift 3
+    [ -f "$M/$img.elf" ] || return 0
+    peak=$(run "$M/$img.elf" "$@" | sed -n "s/^$pre: stack peak \([0-9]*\) B$/\1/p")
+    st=$(sh tests/mcu/stack_depth.sh "$M/$img.elf" _start "$M/obj" | awk '{ print $3 }')
+    tr=$(sh tests/mcu/stack_depth.sh "$M/$img.elf" mcu_trap_handler "$M/obj" | awk '{ print $3 }')
+    bound=$(( ${st:-0} + ntrap * ${tr:-0} ))
+    echo "stack rv32 $img: measured peak ${peak:-?} B <= static bound $bound B (main path ${st:-?} + $ntrap x trap handler ${tr:-?})"
+    if [ -z "$peak" ] || [ "$peak" -le 0 ] || [ "$peak" -gt "$bound" ]; then
+        echo "FAIL: rv32 $img: the measured stack peak (${peak:-none}) is not within the static bound $bound B"; fail=1
+    fi
+}
+peak_check pil_fw "pil fw" 0
+peak_check control control 1 -icount shift=5,sleep=off
+
+# 7. instruction counts, two independent ways: the TCG plugin (make bench) and the core's own
+# minstret, exact under -icount shift=0; fw_step on the WALK ticks of the trace, worst and sum
+if [ -f "$M/bench_fw.elf" ] && [ -f "$BUILD/mcu/libicount.so" ]; then
+    log=$(mktemp); trap 'rm -f "$log"' EXIT
+    run "$M/bench_fw.elf" -plugin "$BUILD/mcu/libicount.so" -d plugin -D "$log" >/dev/null
+    set -- $(awk '$1 == "icount" && $2 == "tag" { tag[$3] = 1 } $1 == "icount" && $2 == "window" { w[$3] = $4; if ($3 > nw) nw = $3 }
+                  END { e = w[0]; for (k = 1; k <= nw; k++) { if (!(k in tag)) continue; d = w[k] - e; n++; s += d; if (d > mx) mx = d }
+                        printf "%d %d %d\n", n, mx, s }' "$log")
+    pn=$1; pmax=$2; psum=$3
+    set -- $(run "$M/bench_fw.elf" -icount shift=0 | sed -n 's/^bench fw: minstret WALK ticks \([0-9]*\) max \([0-9]*\) sum \([0-9]*\)$/\1 \2 \3/p')
+    echo "rv32 fw_step instructions, WALK ticks: plugin $pn ticks max $pmax sum $psum; minstret (icount shift=0) ${1:-?} ticks max ${2:-?} sum ${3:-?}"
+    if [ $# -ne 3 ] || [ "$pn" -lt 2000 ] || [ "$1" != "$pn" ] || [ "$2" != "$pmax" ] || [ "$3" != "$psum" ]; then
+        echo "FAIL: rv32: the plugin's and minstret's instruction counts of fw_step differ"; fail=1
+    fi
+fi
 exit $fail

@@ -49,6 +49,10 @@ static int report(fw_err_t e1, fw_err_t e2)
     semihost_puts(",");
     semihost_put_i32(t.u_nm[1]);
     semihost_puts("\n");
+#if defined(__riscv)
+    put_kv("control: stack peak ", hal_mcu_stack_peak_bytes());
+    semihost_puts(" B\n");
+#endif
     return e1 == FW_OK && e2 == FW_OK && t.ticks == APP_TOTAL_TICKS && t.hal_errors == 0u ? 0 : 1;
 }
 #endif

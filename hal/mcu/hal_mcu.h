@@ -39,6 +39,11 @@ void hal_mcu_stub_sensors(void);
 #endif
 /* Emulation: hal_wait_next_tick() returns HAL_ERR_STOP after this many ticks (0 = never). */
 void hal_mcu_set_tick_limit(uint32_t ticks);
+#if defined(__riscv)
+/* RISC-V (startup_rv32.c paints the free stack at reset): the deepest the stack has been so
+ * far, in bytes from _estack - a measurement to hold against the static bound. */
+uint32_t hal_mcu_stack_peak_bytes(void);
+#endif
 /* Ticks since hal_init(), deadline misses, faults reported so far. */
 uint32_t hal_mcu_ticks(void);
 uint32_t hal_mcu_missed_ticks(void);

@@ -1,15 +1,22 @@
-/* startup_rv32.c - our RISC-V startup after start_rv32.S: Reset_Handler (.data copy, .bss zero), the machine trap handler (tick, fault reporting) */
+/* startup_rv32.c - our RISC-V startup after start_rv32.S: Reset_Handler (.data copy, .bss zero, stack paint), the machine trap handler (tick, fault reporting) */
 /* SPDX-License-Identifier: MIT */
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "hal_mcu.h"
 #include "mcu_board.h"
 #include "mcu_regs.h"
 #include "mcu_tick.h"
 #include "semihost.h"
 
 /* Linker symbols (linker/sections_rv32.ld). Only their addresses mean anything. */
-extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[];
+extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[], _sstack[], _estack[];
+
+/* The free stack is filled with this at reset; the first word from the bottom that differs is
+ * the deepest the stack has been (hal_mcu_stack_peak_bytes). */
+#define MCU_STACK_PAINT 0x5AC3A55Cu
+/* words left unpainted below the stack pointer at the time of painting (margin) */
+#define MCU_STACK_PAINT_GAP_WORDS 4u
 
 int main(void);
 void Reset_Handler(void) __attribute__((noreturn));
@@ -65,8 +72,22 @@ void Reset_Handler(void)
         *dst++ = *src++;
     for (dst = _sbss; dst < (volatile uint32_t *)_ebss;)
         *dst++ = 0u;
+    /* everything below the stack pointer is free: paint it (bounded by the 2 KiB region) */
+    uintptr_t sp;
+    __asm__ volatile("mv %0, sp" : "=r"(sp));
+    const volatile uint32_t *limit = (const volatile uint32_t *)sp - MCU_STACK_PAINT_GAP_WORDS;
+    for (dst = _sstack; dst < limit;)
+        *dst++ = MCU_STACK_PAINT;
     mcu_board_init();
     const int status = main();
     mcu_board_drives_off();
     semihost_exit(status);
+}
+
+uint32_t hal_mcu_stack_peak_bytes(void)
+{
+    const volatile uint32_t *p = _sstack;
+    while (p < (const volatile uint32_t *)_estack && *p == MCU_STACK_PAINT)
+        p++;
+    return (uint32_t)((uintptr_t)_estack - (uintptr_t)p);
 }

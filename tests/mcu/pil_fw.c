@@ -4,6 +4,7 @@
 
 #include "fw.h"
 #include "gaits.h"
+#include "hal_mcu.h"
 #include "pil_fw_replay.h"
 #include "pil_vectors.h"
 #include "semihost.h"
@@ -92,6 +93,11 @@ int main(void)
     semihost_puts("pil fw: ");
     semihost_put_u32(walk);
     semihost_puts(" ticks in WALK\n");
+#if defined(__riscv)
+    semihost_puts("pil fw: stack peak ");
+    semihost_put_u32(hal_mcu_stack_peak_bytes());
+    semihost_puts(" B\n");
+#endif
     semihost_puts("pil fw: ");
     semihost_put_u32(pil_fw_count);
     semihost_puts(" vectors, ");
