@@ -95,7 +95,7 @@ $(MCU_BUILD)/$(1)/obj/%.o: %.c
 	$(MCU_CC_$(1)) $(MCU_CFLAGS) $(MCU_INC_$(1)) $(MCU_CPU_$(1)) $(MCU_DEFS_$(1)) -MMD -MP -c $$< -o $$@
 $(MCU_BUILD)/$(1)/obj/%.o: %.S
 	@mkdir -p $$(@D)
-	$(MCU_CC_$(1)) $(MCU_CPU_$(1)) $(MCU_DEFS_$(1)) -g -Werror -MMD -MP -c $$< -o $$@
+	$(MCU_CC_$(1)) $(MCU_CPU_$(1)) $(MCU_DEFS_$(1)) -g -Wall -Werror -Wa,--fatal-warnings -MMD -MP -c $$< -o $$@
 $(MCU_BUILD)/$(1)/obj/gen/%.o: $(MCU_BUILD)/gen/%.c
 	@mkdir -p $$(@D)
 	$(MCU_CC_$(1)) $(MCU_CFLAGS) $(MCU_INC_$(1)) $(MCU_CPU_$(1)) $(MCU_DEFS_$(1)) -MMD -MP -c $$< -o $$@

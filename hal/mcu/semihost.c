@@ -18,7 +18,7 @@
  * so the sequence starts a 16-byte aligned function of its own (never split by a page).
  */
 int32_t mcu_semihost_trap(int32_t op, const void *arg);
-__asm__(".section .text.mcu_semihost_trap, \"ax\", @progbits\n"
+__asm__(".pushsection .text.mcu_semihost_trap, \"ax\", @progbits\n"
         ".balign 16\n"
         ".globl mcu_semihost_trap\n"
         ".type mcu_semihost_trap, @function\n"
@@ -31,7 +31,7 @@ __asm__(".section .text.mcu_semihost_trap, \"ax\", @progbits\n"
         "ret\n"
         ".option pop\n"
         ".size mcu_semihost_trap, . - mcu_semihost_trap\n"
-        ".text\n");
+        ".popsection\n");
 static int32_t sh_call(int32_t op, const void *arg)
 {
     return mcu_semihost_trap(op, arg);
