@@ -173,9 +173,6 @@ static void bases(q1_30_t s, int32_t b6[7], int32_t b5[6], int32_t b4[5])
     b6[4] = 15 * (int32_t)mr(s4, t2, 30u);
     b6[5] = 6 * (int32_t)mr(s5, t, 30u);
     b6[6] = (int32_t)mr(s5, s, 30u);
-    for (int i = 0; i < 7; i++) OPAQUE(b6[i]);
-    for (int i = 0; i < 6; i++) OPAQUE(b5[i]);
-    for (int i = 0; i < 5; i++) OPAQUE(b4[i]);
 }
 
 /* sum_i w[i] b[i] / 2^30 rounded, written out (GCC -O2 keeps the loop otherwise);
