@@ -95,20 +95,32 @@ int32_t ctl_div_round_sat(int64_t num, int64_t den);
  * s' (so the sums give b_k, h_k = -b_k' s' and -b_k'' s'^2 directly). */
 typedef struct {
     int32_t degree;                                   /* M; 0 when the gait is invalid */
-    q2_29_t w0_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* alpha_i: weights of B_{i,M} */
-    q5_26_t w1_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* -M (alpha_{i+1} - alpha_i) s': of B_{i,M-1} */
-    q9_22_t w2_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* -M (M-1) (2nd difference) s'^2: of B_{i,M-2} */
+    /* all three the weights of the degree-6 basis B_{i,6} (M = 6 after elevation), each
+     * set stored minus its offset c (the midrange of the set; sum_i B_i = 1, so the sum is
+     * c + sum_i (w_i - c) B_i and the basis rounding errors scale only with |w_i - c|): */
+    q2_29_t w0_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* alpha_i - c */
+    q5_26_t w1_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* -M (alpha_{i+1} - alpha_i) s' - c, elevated 5 -> 6 */
+    q9_22_t w2_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* -M (M-1) (2nd difference) s'^2 - c, elevated 4 -> 6 */
+    int64_t off_q30[GAIT_NOUT][3];                    /* c 2^30 + 2^29 of w0, w1, w2 (|.| < 2^61) */
     q2_29_t theta1_plus_rad;
     q5_26_t ds_dtheta1_per_rad;
     model_fx_params_t model;
     ctl_gains_t gains;
-    bool bad;                                         /* a weight saturated: the law returns ENUMERIC */
+    /* model and gain constants in the form a tick uses them (negated, scaled, with the
+     * rounding half folded in), so that each is one load into a multiply-accumulate: */
+    q9_22_t ng1c, ng3c;                               /* -g1c, -g3c */
+    q4_27_t nef, ncf13;                               /* -ef, -cf13 */
+    q7_24_t np12, np13;                               /* -p12, -p13 */
+    int64_t p0_q54;                                   /* p0 2^30 + 2^29 (det D, Q.54, with the half) */
+    int64_t a00_q55, a11_q55;                         /* (2 inv_d33) 2^27 + 2^26, (-2 inv_d22) 2^27 + 2^26 */
+    q16_15_t kd8;                                     /* 8 Kd (raw < 2^31: Kd < 8192 /s, else bad) */
+    bool bad;                                         /* a weight or constant saturated: the law returns ENUMERIC */
 } ctl_prep_t;
 
 /* sin and cos of theta1..3 (Q1.30) and, by the angle-difference identities, of
  * theta1 - theta2 and theta1 - theta3 (error <= 2 x 2 x FX_TRIG_MAX_ERR_LSB + 1/2 LSB). */
 typedef struct {
-    q1_30_t s1, c1, s2, c2, s3, c3;
+    q1_30_t sin_q[3], cos_q[3];                       /* sin, cos of theta1, theta2, theta3 */
     q1_30_t s12, c12, s13, c13;
 } ctl_trig_t;
 
@@ -118,8 +130,9 @@ void ctl_trig(const q2_29_t q_rad[3], ctl_trig_t *trig);
 /* The HZD law (coriolis true) or CTC (false) in one pass: D^-1 B and D^-1 bias share the
  * cofactors, one reciprocal of det D and one of det Lg Lf h (normalised 32-bit divide plus
  * a Newton step, relative error < 4e-9), the Bezier basis shared by both outputs.
+ * s is the phase ctl_phase(gait, q_rad[0]) (the estimator's fw_est_t.s: the same value).
  * Same outputs, error codes and accuracy bounds as ctl_hzd / ctl_ctc. */
-ctl_err_t ctl_law_fast(const ctl_prep_t *prep, bool coriolis, const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3],
-                       const ctl_trig_t *trig, ctl_out_t *out);
+ctl_err_t ctl_law_fast(const ctl_prep_t *prep, bool coriolis, q1_30_t s, const q2_29_t q_rad[3],
+                       const q5_26_t dq_rad_s[3], const ctl_trig_t *trig, ctl_out_t *out);
 
 #endif /* CTL_H */

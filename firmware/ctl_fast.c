@@ -5,8 +5,9 @@
 /*
  * The same law as ctl_hzd.c (docs/controller.md), arranged so that a tick costs a few
  * hundred instructions on a Cortex-M:
- *  - trig: sin/cos of theta1..3 once; those of theta1 - theta2, theta1 - theta3 by the
- *    difference identities (one multiply-add each).
+ *  - trig: sin/cos of theta1..3 once (fx_sincos3_q2_29: the core inlined, no calls);
+ *    those of theta1 - theta2, theta1 - theta3 by the difference identities (one
+ *    multiply-add each).
  *  - D x = b with D23 = 0 (eq 3): x1 = n(b) / det D, n(b) = ef b1 + k2 b2 - k3 b3
  *    (k2 = cf12 c12, k3 = cf13 c13), x2 = b2 / D22 + e12 x1, x3 = b3 / D33 - e13 x1
  *    (e12 = r12 c12, e13 = r13 c13). With H = [[h0, 0, 1], [h1, 1, 0]]:
@@ -14,10 +15,14 @@
  *    so Lg Lf h = H D^-1 B needs only n(B e1) = -ef - k3, n(B e2) = -k2 - k3, and
  *    H D^-1 bias only n(bias): three numerators sharing k2, k3 and one 1 / det D.
  *  - 1 / det D and 1 / det Lg Lf h: ctl_recip (normalise, one 32/32 UDIV, one Newton step).
- *  - Bezier: ctl_prepare elevates the gait to degree 6 (the same polynomials) and
- *    differences and scales the weights once; a tick computes the Bernstein bases of
- *    degrees 6, 5, 4 from the powers of s and 1 - s (shared by both outputs, straight-line
- *    code), and b, h = -b' s', -b'' s'^2 are dot products.
+ *  - Bezier: ctl_prepare elevates the gait to degree 6 (the same polynomials), differences
+ *    and scales the weights once and elevates the derivative weights to degree 6 too; a
+ *    tick computes the seven Bernstein basis values of degree 6 (13 products, shared by
+ *    both outputs and all three sums, straight-line code), and b, h = -b' s', -b'' s'^2
+ *    are dot products, each started from its set's offset (ctl_prep_t).
+ *  - the phase s comes from the caller (the estimator computes it anyway); model and gain
+ *    constants come negated / scaled / with the rounding half folded in (ctl_prepare), so
+ *    that most terms are one load and one multiply-accumulate.
  * Rounding: products are rounded to nearest by adding half and shifting (ties toward
  * +inf, documented exception to fx.h's ties-away rule; ties are exact binary halves and
  * never matter to the bounds). Every int64 sum is bounded in the comments; a value that
@@ -84,33 +89,33 @@ static inline int32_t ctl_recip(uint32_t x, unsigned *e)
 
 void ctl_trig(const q2_29_t q[3], ctl_trig_t *t)
 {
-    fx_sincos_q2_29(q[0], &t->s1, &t->c1);
-    fx_sincos_q2_29(q[1], &t->s2, &t->c2);
-    fx_sincos_q2_29(q[2], &t->s3, &t->c3);
+    fx_sincos3_q2_29(q, t->sin_q, t->cos_q);
+    const int32_t s1 = t->sin_q[0], c1 = t->cos_q[0], s2 = t->sin_q[1], c2 = t->cos_q[1];
+    const int32_t s3 = t->sin_q[2], c3 = t->cos_q[2];
     /* sin(a - b) = sa cb - ca sb, cos(a - b) = ca cb + sa sb: Q.60, |.| <= 2^61 */
-    t->s12 = (int32_t)rs((int64_t)t->s1 * t->c2 - (int64_t)t->c1 * t->s2, 30u);
-    t->c12 = (int32_t)rs((int64_t)t->c1 * t->c2 + (int64_t)t->s1 * t->s2, 30u);
-    t->s13 = (int32_t)rs((int64_t)t->s1 * t->c3 - (int64_t)t->c1 * t->s3, 30u);
-    t->c13 = (int32_t)rs((int64_t)t->c1 * t->c3 + (int64_t)t->s1 * t->s3, 30u);
+    t->s12 = (int32_t)rs((int64_t)s1 * c2 - (int64_t)c1 * s2, 30u);
+    t->c12 = (int32_t)rs((int64_t)c1 * c2 + (int64_t)s1 * s2, 30u);
+    t->s13 = (int32_t)rs((int64_t)s1 * c3 - (int64_t)c1 * s3, 30u);
+    t->c13 = (int32_t)rs((int64_t)c1 * c3 + (int64_t)s1 * s3, 30u);
 }
 
 /* round(n / d), ties away from zero, d > 0 (prep time only: one 64-bit division) */
 static int64_t div_rnd(int64_t n, int64_t d) { return n >= 0 ? (2 * n + d) / (2 * d) : -((-2 * n + d) / (2 * d)); }
 
-/* Degree elevation of a Bezier curve from degree m to GAIT_MAX_DEGREE (the same
- * polynomial): a'_i = (i a_{i-1} + (n + 1 - i) a_i) / (n + 1), in Q.45 (16 guard bits,
- * each step rounds by 2^-46, negligible against the Q2.29 weights derived from it). */
-static void elevate(const q2_29_t *alpha, int32_t m, int64_t a45[GAIT_MAX_DEGREE + 1])
+/* Degree elevation of a Bezier curve from degree m to GAIT_MAX_DEGREE, in place (the same
+ * polynomial): a'_i = (i a_{i-1} + (n + 1 - i) a_i) / (n + 1), each step rounded to
+ * nearest. Used on Q.45 points (16 guard bits below Q2.29; |a| < 2^55): each step rounds by
+ * 2^-46, negligible against the int32 weights derived from them. Prep time only. */
+static void elevate(int64_t a[GAIT_MAX_DEGREE + 1], int32_t m)
 {
-    for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) a45[i] = (i <= m) ? (int64_t)alpha[i] * 65536 : 0;
     for (int32_t n = m; n < GAIT_MAX_DEGREE; n++) {
-        int64_t prev = a45[0];
+        int64_t prev = a[0];
         for (int32_t i = 1; i <= n; i++) {
-            const int64_t cur = a45[i];
-            a45[i] = div_rnd(i * prev + (n + 1 - i) * cur, n + 1);
+            const int64_t cur = a[i];
+            a[i] = div_rnd(i * prev + (n + 1 - i) * cur, n + 1);
             prev = cur;
         }
-        a45[n + 1] = prev;
+        a[n + 1] = prev;
     }
 }
 
@@ -126,91 +131,90 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     if (m < 3 || m > GAIT_MAX_DEGREE) { p->bad = true; return; }
     p->degree = m;
     int bad = 0;
+    p->ng1c = sat(-(int64_t)model->g1c, &bad);
+    p->ng3c = sat(-(int64_t)model->g3c, &bad);
+    p->nef = sat(-(int64_t)model->ef, &bad);
+    p->ncf13 = sat(-(int64_t)model->cf13, &bad);
+    p->np12 = sat(-(int64_t)model->p12, &bad);
+    p->np13 = sat(-(int64_t)model->p13, &bad);
+    p->p0_q54 = (int64_t)model->p0 * ONE30 + (ONE30 >> 1);                         /* |.| < 2^61 */
+    p->a00_q55 = 2 * (int64_t)model->inv_d33 * ((int64_t)1 << 27) + ((int64_t)1 << 26); /* < 2^59 */
+    p->a11_q55 = -2 * (int64_t)model->inv_d22 * ((int64_t)1 << 27) + ((int64_t)1 << 26);
+    p->kd8 = sat((int64_t)gains->kd_per_s * 8, &bad);
     const int32_t sp2 = sat(mr(g->ds_dtheta1_per_rad, g->ds_dtheta1_per_rad, 26u), &bad); /* Q5.26 */
     const int64_t mm = GAIT_MAX_DEGREE;
     for (int k = 0; k < GAIT_NOUT; k++) {
-        int64_t a[GAIT_MAX_DEGREE + 1];
-        elevate(g->alpha_rad[k], m, a);
+        /* a: alpha (Q.45, |a| < 2^47) elevated to degree M = 6; d1: M (a_{i+1} - a_i), the
+         * degree-5 points of b' (< 2^51); d2: M (M - 1) (a_{i+2} - 2 a_{i+1} + a_i), the
+         * degree-4 points of b'' (< 2^54); both elevated to degree 6 so that one basis
+         * serves all three sums (elevation keeps each point inside the hull of the old
+         * ones: the same ranges) */
+        int64_t a[GAIT_MAX_DEGREE + 1], d1[GAIT_MAX_DEGREE + 1] = {0}, d2[GAIT_MAX_DEGREE + 1] = {0};
+        for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) a[i] = (i <= m) ? (int64_t)g->alpha_rad[k][i] * 65536 : 0;
+        elevate(a, m);
+        for (int32_t i = 0; i < GAIT_MAX_DEGREE; i++) d1[i] = (a[i + 1] - a[i]) * mm;
+        for (int32_t i = 0; i < GAIT_MAX_DEGREE - 1; i++) d2[i] = (a[i + 2] - 2 * a[i + 1] + a[i]) * mm * (mm - 1);
+        elevate(d1, GAIT_MAX_DEGREE - 1);
+        elevate(d2, GAIT_MAX_DEGREE - 2);
         for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
             p->w0_rad[k][i] = sat(rs(a[i], 16u), &bad);
-            if (i < GAIT_MAX_DEGREE) { /* -M d1 s': M d1 (Q.45, < 2^51) -> Q5.26, x s' (Q5.26) = Q.52 -> Q5.26 */
-                const int32_t d1m = sat(rs((a[i + 1] - a[i]) * mm, 19u), &bad);
-                p->w1_rad[k][i] = sat(-mr(d1m, g->ds_dtheta1_per_rad, 26u), &bad);
+            /* -M d1 s': (Q.45) -> Q5.26, x s' (Q5.26) = Q.52 -> Q5.26 */
+            const int32_t d1m = sat(rs(d1[i], 19u), &bad);
+            p->w1_rad[k][i] = sat(-mr(d1m, g->ds_dtheta1_per_rad, 26u), &bad);
+            /* -M (M-1) d2 s'^2: (Q.45) -> Q8.23, x s'^2 (Q5.26) = Q.49 -> Q9.22 */
+            const int32_t d2m = sat(rs(d2[i], 22u), &bad);
+            p->w2_rad[k][i] = sat(-mr(d2m, sp2, 27u), &bad);
+        }
+        int32_t *w[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
+        for (int j = 0; j < 3; j++) { /* offset c = floor((max + min) / 2): |w_i - c| < 2^31 */
+            int32_t lo = w[j][0], hi = w[j][0];
+            for (int32_t i = 1; i <= GAIT_MAX_DEGREE; i++) {
+                lo = w[j][i] < lo ? w[j][i] : lo;
+                hi = w[j][i] > hi ? w[j][i] : hi;
             }
-            if (i < GAIT_MAX_DEGREE - 1) { /* -M (M-1) d2 s'^2: (Q.45, < 2^54) -> Q8.23, x s'^2 (Q5.26) = Q.49 -> Q9.22 */
-                const int32_t d2m = sat(rs((a[i + 2] - 2 * a[i + 1] + a[i]) * mm * (mm - 1), 22u), &bad);
-                p->w2_rad[k][i] = sat(-mr(d2m, sp2, 27u), &bad);
-            }
+            const int32_t c = (int32_t)(((int64_t)lo + (int64_t)hi) >> 1);
+            for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) w[j][i] = (int32_t)((int64_t)w[j][i] - c);
+            p->off_q30[k][j] = (int64_t)c * ONE30 + (ONE30 >> 1);
         }
     }
     p->bad = bad != 0;
 }
 
-/* Bernstein bases of degrees 6, 5, 4 at s (Q1.30, each in [0, 1], summing to 1):
- * C(n, i) s^i (1 - s)^(n - i) from the powers, each product rounded once. */
-static void bases(q1_30_t s, int32_t b6[7], int32_t b5[6], int32_t b4[5])
-{
-    const int32_t t = ONE30 - s;
-    const int32_t s2 = (int32_t)mr(s, s, 30u), t2 = (int32_t)mr(t, t, 30u);
-    const int32_t s3 = (int32_t)mr(s2, s, 30u), t3 = (int32_t)mr(t2, t, 30u);
-    const int32_t s4 = (int32_t)mr(s2, s2, 30u), t4 = (int32_t)mr(t2, t2, 30u);
-    const int32_t s5 = (int32_t)mr(s4, s, 30u), t5 = (int32_t)mr(t4, t, 30u);
-    b4[0] = t4;
-    b4[1] = 4 * (int32_t)mr(s, t3, 30u);
-    b4[2] = 6 * (int32_t)mr(s2, t2, 30u);
-    b4[3] = 4 * (int32_t)mr(s3, t, 30u);
-    b4[4] = s4;
-    b5[0] = t5;
-    b5[1] = 5 * (int32_t)mr(s, t4, 30u);
-    b5[2] = 10 * (int32_t)mr(s2, t3, 30u);
-    b5[3] = 10 * (int32_t)mr(s3, t2, 30u);
-    b5[4] = 5 * (int32_t)mr(s4, t, 30u);
-    b5[5] = s5;
-    b6[0] = (int32_t)mr(t5, t, 30u);
-    b6[1] = 6 * (int32_t)mr(s, t5, 30u);
-    b6[2] = 15 * (int32_t)mr(s2, t4, 30u);
-    b6[3] = 20 * (int32_t)mr(s3, t3, 30u);
-    b6[4] = 15 * (int32_t)mr(s4, t2, 30u);
-    b6[5] = 6 * (int32_t)mr(s5, t, 30u);
-    b6[6] = (int32_t)mr(s5, s, 30u);
-}
+/* Bernstein basis of degree 6 at s (Q1.30): B_i = C(6, i) s^i t^(6 - i), t = 1 - s, each
+ * in [0, 1]; 13 products from s^2, t^2 and u = s t:
+ *   B0 = t^4 t^2, B1 = 6 u t^4, B2 = 15 u^2 t^2, B3 = 20 u^2 u, B4 = 15 u^2 s^2,
+ *   B5 = 6 u s^4, B6 = s^4 s^2  (t^4 = t^2 t^2, s^4 = s^2 s^2),
+ * each product rounded once (half up, 0.5 LSB), the binomial factor applied after the last
+ * rounding. Each value is a chain of at most three roundings of factors <= 1, so the error
+ * of B_i is <= C(6, i) 1.5 LSB of Q1.30 (B0, B6: 1.5 LSB; B3: 30 LSB = 2.8e-8). Written as
+ * scalars so the seven values stay in registers for the six dot products. */
+#define BASES6(s)                                                                                \
+    const int32_t t_ = ONE30 - (s);                                                              \
+    const int32_t u_ = (int32_t)mr((s), t_, 30u);                                                \
+    const int32_t s2_ = (int32_t)mr((s), (s), 30u), t2_ = (int32_t)mr(t_, t_, 30u);              \
+    const int32_t s4_ = (int32_t)mr(s2_, s2_, 30u), t4_ = (int32_t)mr(t2_, t2_, 30u);            \
+    const int32_t u2_ = (int32_t)mr(u_, u_, 30u);                                                \
+    const int32_t B0 = (int32_t)mr(t4_, t2_, 30u), B6 = (int32_t)mr(s4_, s2_, 30u);              \
+    const int32_t B1 = 6 * (int32_t)mr(u_, t4_, 30u), B5 = 6 * (int32_t)mr(u_, s4_, 30u);        \
+    const int32_t B2 = 15 * (int32_t)mr(u2_, t2_, 30u), B4 = 15 * (int32_t)mr(u2_, s2_, 30u);    \
+    const int32_t B3 = 20 * (int32_t)mr(u2_, u_, 30u)
 
-/* sum_i w[i] b[i] / 2^30 rounded, written out (GCC -O2 keeps the loop otherwise);
- * |w| < 2^31 and sum b ~ 2^30: |sum| < 2^61.1 */
-#define P_(i) acc += mul(w[i], b[i])
-static inline int64_t wsum5(const int32_t *w, const int32_t *b)
-{
-    int64_t acc = mul(w[0], b[0]);
-    P_(1); P_(2); P_(3); P_(4);
-    return rs(acc, 30u);
-}
-static inline int64_t wsum6(const int32_t *w, const int32_t *b)
-{
-    int64_t acc = mul(w[0], b[0]);
-    P_(1); P_(2); P_(3); P_(4); P_(5);
-    return rs(acc, 30u);
-}
-static inline int64_t wsum7(const int32_t *w, const int32_t *b)
-{
-    int64_t acc = mul(w[0], b[0]);
-    P_(1); P_(2); P_(3); P_(4); P_(5); P_(6);
-    return rs(acc, 30u);
-}
-#undef P_
+/* (off + sum_i w[i] B_i) / 2^30, off = c 2^30 + 2^29 (the set's offset and the rounding
+ * half: ctl_prepare), so c + sum_i w[i] B_i / 2^30 rounded half up; written out (GCC -O2
+ * keeps a loop otherwise). |off| < 2^61, |w| < 2^31, sum B_i <= 2^30 + 2^7: |.| < 2^62 */
+#define DOT7(w, off)                                                                                 \
+    (((off) + mul((w)[0], B0) + mul((w)[1], B1) + mul((w)[2], B2) + mul((w)[3], B3) + mul((w)[4], B4) + \
+      mul((w)[5], B5) + mul((w)[6], B6)) >> 30)
 
-/* s, y, dy, h and the curvature term -b'' (s' dtheta1)^2 (Q8.23) of both outputs. */
-static void outputs(const ctl_prep_t *p, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out, q8_23_t curv[2],
-                    int *bad)
+/* y, dy, h and the curvature term -b'' (s' dtheta1)^2 (Q8.23) of both outputs at the
+ * phase s (the estimator's, fw_est: the same value as ctl_phase). b, h = -b' s' and
+ * -b'' s'^2 are all three dot products with the degree-6 basis (ctl_prepare elevated
+ * the derivative weights to degree 6). */
+static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out,
+                    q8_23_t curv[2], int *bad)
 {
-    out->s = 0;
-    const int64_t d = (int64_t)q[0] - (int64_t)p->theta1_plus_rad;
-    const int64_t prod = d * (int64_t)p->ds_dtheta1_per_rad; /* Q.55, < 2^63 */
-    if (prod > 0) {
-        const int64_t sv = rs(prod, 25u);
-        out->s = sv > (int64_t)ONE30 ? ONE30 : (q1_30_t)sv;
-    }
-    int32_t b6[7], b5[6], b4[5];
-    bases(out->s, b6, b5, b4);
+    out->s = s;
+    BASES6(s);
     /* theta1-dot^2, dy and the curvature term feed only the commands v and Lf^2 h: they
      * saturate quietly like those (a stale rate at an impact sends them past their
      * formats); the model intermediates below still flag a numeric fault. */
@@ -218,90 +222,125 @@ static void outputs(const ctl_prep_t *p, const q2_29_t q[3], const q5_26_t dq[3]
     const int32_t dq0sq = sat(mr(dq[0], dq[0], 29u), &quiet); /* Q8.23 */
     for (int k = 0; k < 2; k++) {
         const int qa = (k == 0) ? 2 : 1; /* theta3 (torso), theta2 (swing) */
-        const int64_t bk = wsum7(p->w0_rad[k], b6), hk = wsum6(p->w1_rad[k], b5), ck = wsum5(p->w2_rad[k], b4);
+        const int64_t bk = DOT7(p->w0_rad[k], p->off_q30[k][0]), hk = DOT7(p->w1_rad[k], p->off_q30[k][1]);
+        const int64_t ck = DOT7(p->w2_rad[k], p->off_q30[k][2]);
         out->y_rad[k] = sat((int64_t)q[qa] - bk, bad);
         out->h1_rad[k] = sat(hk, bad);
         /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52, + dq_a 2^26 */
-        out->dy_rad_s[k] = sat(rs(mul(out->h1_rad[k], dq[0]) + (int64_t)dq[qa] * ((int64_t)1 << 26), 26u), &quiet);
+        out->dy_rad_s[k] = sat(rs(mul(out->h1_rad[k], dq[0]) + mul(dq[qa], (int32_t)1 << 26), 26u), &quiet);
         const int32_t c2 = sat(ck, bad); /* Q9.22 */
         curv[k] = sat(mr(c2, dq0sq, 22u), &quiet); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
     }
 }
 
 /* bias = C dq (eq 4, when coriolis) + G (eq 5), Q9.22 N m; each term rounded to Q9.22 and
- * summed in int64 (|term| < 2^35), the row saturated once. */
-static void bias(const model_fx_params_t *p, bool coriolis, const ctl_trig_t *t, const q5_26_t dq[3], int32_t b[3],
+ * summed in int64 (|term| < 2^37), the row saturated once. */
+static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const q5_26_t dq[3], int32_t b[3],
                  int *bad)
 {
-    /* G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 -> Q9.22 */
-    int64_t b1 = -mr(p->g1c, t->s1, 30u), b2 = mr(p->g2c, t->s2, 30u), b3 = -mr(p->g3c, t->s3, 30u);
+    const model_fx_params_t *m = &p->model;
+    /* G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 -> Q9.22 (negated constants from ctl_prepare) */
+    int64_t b1 = mr(p->ng1c, t->sin_q[0], 30u), b2 = mr(m->g2c, t->sin_q[1], 30u), b3 = mr(p->ng3c, t->sin_q[2], 30u);
     if (coriolis) {
-        /* C dq = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2), k = d_c sin (Q6.25) */
-        const int32_t k12 = (int32_t)mr(p->d12c, t->s12, 30u), k13 = (int32_t)mr(p->d13c, t->s13, 30u);
-        const int32_t w12_1 = sat(mr(k12, dq[0], 28u), bad), w13_1 = sat(mr(k13, dq[0], 28u), bad); /* Q8.23 */
-        const int32_t w12_2 = sat(mr(k12, dq[1], 28u), bad), w13_3 = sat(mr(k13, dq[2], 28u), bad);
-        /* w dq: Q8.23 x Q5.26 = Q.49 -> Q9.22 */
-        b1 += mr(w13_3, dq[2], 27u) - mr(w12_2, dq[1], 27u);
-        b2 += mr(w12_1, dq[0], 27u);
-        b3 -= mr(w13_1, dq[0], 27u);
+        /* C dq = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2), k = d_c sin (Q6.25).
+         * dq_i^2: Q5.26 x Q5.26 = Q.52 -> Q11.20 from the high word (|dq| < 32 rad/s, so
+         * dq^2 < 1024 < 2^11: never saturates; rounding 2^-21 (rad/s)^2) */
+        const int32_t w1 = (int32_t)mr(dq[0], dq[0], 32u), w2 = (int32_t)mr(dq[1], dq[1], 32u);
+        const int32_t w3 = (int32_t)mr(dq[2], dq[2], 32u);
+        const int32_t k12 = (int32_t)mr(m->d12c, t->s12, 30u), k13 = (int32_t)mr(m->d13c, t->s13, 30u);
+        /* k dq^2: Q6.25 x Q11.20 = Q.45 (< 2^61) -> Q9.22 */
+        b1 += mr(k13, w3, 23u) - mr(k12, w2, 23u);
+        b2 += mr(k12, w1, 23u);
+        b3 -= mr(k13, w1, 23u);
     }
     b[0] = sat(b1, bad);
     b[1] = sat(b2, bad);
     b[2] = sat(b3, bad);
 }
 
-/* x = n R 2^-sh rounded and saturated (n int32, R from ctl_recip). For sh >= 33 (the
- * usual case for 1/det D) from the product's high word with 32-bit shifts: then |x| <
- * 2^29 and the double rounding adds at most 2^-(sh-32) LSB. */
+/* x = n R 2^-sh rounded (half up) and saturated (n int32, R from ctl_recip, possibly
+ * negated: |R| < 2^31, so |n R| < 2^62). For sh >= 32 (always for 1/det D and 1/det Lg
+ * Lf h near the gait) from the product's high word with 32-bit shifts: then |x| < 2^30
+ * fits; for sh = 32 the rounding bit is the low word's top bit (exact half-up rounding),
+ * for sh >= 33 the high word is rounded at bit sh - 33 (the truncated low word adds at
+ * most 2^-(sh-32) LSB). Below 32 (a det far from the model's range) the 64-bit shift. */
 static inline int32_t scale_recip(int32_t n, int32_t r, unsigned sh, int *bad)
 {
     const int64_t p = mul(n, r);
-    if (sh >= 33u) {
-        const int32_t hi = (int32_t)(p >> 32);
-        return (hi + (1 << (sh - 33u))) >> (sh - 32u);
-    }
+    const int32_t hi = (int32_t)(p >> 32);
+    if (__builtin_expect(sh >= 33u, 1)) return (hi + (1 << (sh - 33u))) >> (sh - 32u);
+    if (sh == 32u) return hi + (int32_t)((uint32_t)(uint64_t)p >> 31);
     return sat(rs(p, sh), bad);
 }
 
-ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const q2_29_t q[3], const q5_26_t dq[3],
+/* a + b and a - b saturated to int32 (*bad set on overflow): the overflow flag of one
+ * 32-bit add instead of an int64 sum and its fit test. On overflow the true sum has a's
+ * sign (add: a, b of the same sign; sub: of opposite signs). */
+static inline int32_t add_sat(int32_t a, int32_t b, int *bad)
+{
+    int32_t r;
+    if (__builtin_expect(__builtin_add_overflow(a, b, &r), 0)) {
+        *bad = 1;
+        return a < 0 ? INT32_MIN : INT32_MAX;
+    }
+    return r;
+}
+static inline int32_t sub_sat(int32_t a, int32_t b, int *bad)
+{
+    int32_t r;
+    if (__builtin_expect(__builtin_sub_overflow(a, b, &r), 0)) {
+        *bad = 1;
+        return a < 0 ? INT32_MIN : INT32_MAX;
+    }
+    return r;
+}
+
+/* round(x / 2), half up, in 32 bits: floor(x / 2) plus the dropped bit (no overflow) */
+static inline int32_t half(int32_t x) { return (x >> 1) + (x & 1); }
+
+ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3],
                        const ctl_trig_t *t, ctl_out_t *out)
 {
     const model_fx_params_t *mp = &p->model;
     int bad = p->bad ? 1 : 0;
     q8_23_t curv[2];
-    outputs(p, q, dq, out, curv, &bad);
+    outputs(p, s, q, dq, out, curv, &bad);
     out->u_nm[0] = 0;
     out->u_nm[1] = 0;
     int32_t be[3];
-    bias(mp, coriolis, t, dq, be, &bad);
-    /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3): Q.54, each term < 2^61 */
+    bias(p, coriolis, t, dq, be, &bad);
+    /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3): Q.54, each term < 2^61; p0_q54 carries
+     * the rounding half */
     const int32_t c12sq = (int32_t)mr(t->c12, t->c12, 30u), c13sq = (int32_t)mr(t->c13, t->c13, 30u);
-    const int64_t det54 = (int64_t)mp->p0 * ONE30 - mul(mp->p12, c12sq) - mul(mp->p13, c13sq);
-    const int32_t det = sat(rs(det54, 30u), &bad); /* Q7.24 */
+    const int64_t det54 = p->p0_q54 + mul(p->np12, c12sq) + mul(p->np13, c13sq);
+    const int32_t det = sat(det54 >> 30, &bad); /* Q7.24 */
     if (det <= 0) return CTL_ENUMERIC;
     unsigned ed = 0;
     const int32_t rd = ctl_recip((uint32_t)det, &ed); /* 1/det_raw = rd 2^-ed */
-    /* cofactor terms, Q4.27 */
-    const int32_t k2 = (int32_t)mr(mp->cf12, t->c12, 30u), k3 = (int32_t)mr(mp->cf13, t->c13, 30u);
+    /* cofactor terms, Q4.27 (nk3 = -k3) */
+    const int32_t k2 = (int32_t)mr(mp->cf12, t->c12, 30u), nk3 = (int32_t)mr(p->ncf13, t->c13, 30u);
     const int32_t e12 = (int32_t)mr(mp->r12, t->c12, 30u), e13 = (int32_t)mr(mp->r13, t->c13, 30u);
-    const int32_t n1 = sat(-(int64_t)mp->ef - k3, &bad), n2 = sat(-(int64_t)k2 - k3, &bad);
-    /* n(bias): Q4.27 x Q9.22 = Q.49 (< 2^61.2) -> Q.19 */
-    const int64_t nb49 = mul(mp->ef, be[0]) + mul(k2, be[1]) - mul(k3, be[2]);
+    const int32_t n1 = add_sat(p->nef, nk3, &bad), n2 = sub_sat(nk3, k2, &bad); /* -ef - k3, -k2 - k3 */
+    /* n(bias) = ef b1 + k2 b2 - k3 b3: Q4.27 x Q9.22 = Q.49 (< 2^61.2) -> Q.19 */
+    const int64_t nb49 = mul(mp->ef, be[0]) + mul(k2, be[1]) + mul(nk3, be[2]);
     const int32_t nb = sat(rs(nb49, 30u), &bad);
     /* x1 = n / det: Q4.27 n: n R 2^-ed 2^24 -> Q2.29 needs >> (ed - 26); Q.19 nb -> Q8.23: >> (ed - 28) */
     const int32_t m1 = scale_recip(n1, rd, ed - 26u, &bad), m2 = scale_recip(n2, rd, ed - 26u, &bad);
     const int32_t mb = scale_recip(nb, rd, ed - 28u, &bad);
-    const int32_t g0 = sat((int64_t)out->h1_rad[0] - rs(e13, 1u), &bad); /* Q5.26 */
-    const int32_t g1 = sat((int64_t)out->h1_rad[1] + rs(e12, 1u), &bad);
+    const int32_t g0 = sub_sat(out->h1_rad[0], half(e13), &bad); /* Q5.26 */
+    const int32_t g1 = add_sat(out->h1_rad[1], half(e12), &bad);
     /* Lg Lf h, Q3.28: Q5.26 x Q2.29 = Q.55 -> >> 27; 1/D33, 1/D22 Q4.27 -> x 2 */
     int32_t(*a)[2] = out->lglfh;
-    a[0][0] = sat(mr(g0, m1, 27u) + 2 * (int64_t)mp->inv_d33, &bad);
-    a[0][1] = sat(mr(g0, m2, 27u) + 2 * (int64_t)mp->inv_d33, &bad);
+    /* the constants 2 inv_d33, -2 inv_d22 enter at Q.55 with the rounding half (a00_q55,
+     * a11_q55): one rounding per entry, as before */
+    a[0][0] = sat((p->a00_q55 + mul(g0, m1)) >> 27, &bad);
+    a[0][1] = sat((p->a00_q55 + mul(g0, m2)) >> 27, &bad);
     a[1][0] = sat(mr(g1, m1, 27u), &bad);
-    a[1][1] = sat(mr(g1, m2, 27u) - 2 * (int64_t)mp->inv_d22, &bad);
-    /* det: Q.56 products, halved before subtracting -> Q.55 -> Q5.26 */
-    const int64_t d55 = (mul(a[0][0], a[1][1]) >> 1) - (mul(a[0][1], a[1][0]) >> 1);
-    out->det_lglfh = sat(rs(d55, 29u), &bad);
+    a[1][1] = sat((p->a11_q55 + mul(g1, m2)) >> 27, &bad);
+    /* det: Q.56 products -> Q5.26. A difference of two int32 x int32 products never
+     * overflows int64: a b <= 2^62 and c d >= -2^62 + 2^31, so |a b - c d| <= 2^63 - 2^31 */
+    const int64_t d56 = mul(a[0][0], a[1][1]) - mul(a[0][1], a[1][0]);
+    out->det_lglfh = sat(rs(d56, 30u), &bad);
     /* H D^-1 bias (Q8.23): g x1 (Q5.26 x Q8.23 = Q.49) + b / D (Q4.27 x Q9.22 = Q.49) */
     q8_23_t w[2];
     /* Lf^2 h, v and w are commands, not model intermediates: like ctl_linearise they
@@ -312,29 +351,31 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const q2_29_t q[3], c
         const int64_t l49 = mul(k == 0 ? g0 : g1, mb) + mul(k == 0 ? mp->inv_d33 : mp->inv_d22, be[k == 0 ? 2 : 1]);
         out->lf2h_rad_s2[k] = sat((int64_t)curv[k] - rs(l49, 26u), &clipped);
         /* v = -Kp y - Kd dy: Q16.15 x Q2.29 = Q.44; Q16.15 x Q5.26 = Q.41 (x 8 -> Q.44); < 2^61 */
-        const int64_t v44 = mul(p->gains.kp_per_s2, out->y_rad[k]) + mul(p->gains.kd_per_s, out->dy_rad_s[k]) * 8;
+        const int64_t v44 = mul(p->gains.kp_per_s2, out->y_rad[k]) + mul(p->kd8, out->dy_rad_s[k]);
         out->v_rad_s2[k] = sat(-rs(v44, 21u), &clipped);
-        w[k] = sat((int64_t)out->v_rad_s2[k] - out->lf2h_rad_s2[k], &clipped);
+        w[k] = sub_sat(out->v_rad_s2[k], out->lf2h_rad_s2[k], &clipped);
     }
     if (bad) return CTL_ENUMERIC;
     const int32_t da = out->det_lglfh;
     if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) return CTL_ESINGULAR;
-    /* u = A^-1 w by Cramer: numerators Q3.28 x Q8.23 = Q.51 (halved: Q.50) -> Q.21 */
-    const int64_t n0 = (mul(a[1][1], w[0]) >> 1) - (mul(a[0][1], w[1]) >> 1);
-    const int64_t nn1 = (mul(a[0][0], w[1]) >> 1) - (mul(a[1][0], w[0]) >> 1);
-    const int32_t u0n = sat(rs(n0, 29u), &bad), u1n = sat(rs(nn1, 29u), &bad);
+    /* u = A^-1 w by Cramer: numerators Q3.28 x Q8.23 = Q.51 (a difference of two int32
+     * products: no overflow, see det above) -> Q.21 */
+    const int64_t n0 = mul(a[1][1], w[0]) - mul(a[0][1], w[1]);
+    const int64_t nn1 = mul(a[0][0], w[1]) - mul(a[1][0], w[0]);
+    const int32_t u0n = sat(rs(n0, 30u), &bad), u1n = sat(rs(nn1, 30u), &bad);
     if (bad) { /* |numerator| >= 1024: the exact 64-bit division (never near the gait) */
-        const int64_t den = (int64_t)da * 4; /* Q.50 / (Q.26 x 4) = Q.22 */
+        const int64_t den = (int64_t)da * 8; /* Q.51 / (Q.26 x 8) = Q.22 */
         out->u_nm[0] = ctl_div_round_sat(n0, den);
         out->u_nm[1] = ctl_div_round_sat(nn1, den);
         return CTL_OK;
     }
     unsigned ea = 0;
     const int32_t ra = ctl_recip((uint32_t)(da < 0 ? -da : da), &ea);
+    const int32_t rs_a = da < 0 ? -ra : ra; /* 1 / det = rs_a 2^-ea; |rs_a| < 2^31 */
     /* u = n / det: Q.21 n R 2^-ea 2^26 -> Q9.22: >> (ea - 27); a saturated |u| >= 512 N m
      * is clipped by ctl_saturate like any other */
-    const int64_t u0 = rs(mul(u0n, ra), ea - 27u), u1 = rs(mul(u1n, ra), ea - 27u);
-    out->u_nm[0] = fx_sat32(da < 0 ? -u0 : u0);
-    out->u_nm[1] = fx_sat32(da < 0 ? -u1 : u1);
+    int quiet = 0;
+    out->u_nm[0] = scale_recip(u0n, rs_a, ea - 27u, &quiet);
+    out->u_nm[1] = scale_recip(u1n, rs_a, ea - 27u, &quiet);
     return CTL_OK;
 }

@@ -135,10 +135,11 @@ static uint32_t walk_step(fw_t *fw, const hal_sensors_t *sn, q9_22_t torque_nm[H
     copy_estimate(fw);
     ctl_trig_t trig; /* once per tick: the fall check and the law share it */
     ctl_trig(fw->est.q_rad, &trig);
-    uint32_t f = fw_sup_check_fall_cos(&fw->cfg, fw->est.q_rad, trig.c1);
+    uint32_t f = fw_sup_check_fall_cos(&fw->cfg, fw->est.q_rad, trig.cos_q[0]);
     if (f != FW_FAULT_NONE) return f;
     ctl_out_t out;
-    ctl_err_t e = ctl_law_fast(&fw->prep, fw->cfg.controller != FW_CTL_CTC, fw->est.q_rad, fw->est.dq_rad_s, &trig, &out);
+    ctl_err_t e = ctl_law_fast(&fw->prep, fw->cfg.controller != FW_CTL_CTC, fw->est.s, fw->est.q_rad, fw->est.dq_rad_s,
+                               &trig, &out);
     for (int k = 0; k < 2; k++) {
         fw->tel.y_rad[k] = out.y_rad[k];
         fw->tel.dy_rad_s[k] = out.dy_rad_s[k];

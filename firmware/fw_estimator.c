@@ -26,29 +26,49 @@ int32_t fw_est_pick_stance(const hal_sensors_t *sensors)
     return (sensors->hip[HAL_LEG_B].angle_rad > sensors->hip[HAL_LEG_A].angle_rad) ? HAL_LEG_B : HAL_LEG_A;
 }
 
-/* theta_leg = theta3 - phi wrapped to [-pi, pi); exact when no wrap is needed, else
- * wrapped through Q3.28 (one LSB of Q2.29 lost). */
+/* theta_leg = theta3 - phi wrapped to [-pi, pi); exact when no wrap is needed (the
+ * usual case: one 32-bit subtraction without overflow and one unsigned range compare),
+ * else wrapped through Q3.28 (one LSB of Q2.29 lost). */
 static q2_29_t leg_angle(q2_29_t theta3_rad, q2_29_t phi_rad)
 {
-    int64_t d = ((int64_t)theta3_rad - (int64_t)phi_rad); /* Q2.29, |d| < 8 */
-    if (d >= -(int64_t)FX_PI_Q2_29 && d < (int64_t)FX_PI_Q2_29) return (q2_29_t)d;
+    int32_t d32;
+    if (!__builtin_sub_overflow(theta3_rad, phi_rad, &d32) &&
+        (uint32_t)d32 + (uint32_t)FX_PI_Q2_29 < 2u * (uint32_t)FX_PI_Q2_29)
+        return d32; /* d in [-pi, pi) */
+    const int64_t d = ((int64_t)theta3_rad - (int64_t)phi_rad); /* Q2.29, |d| < 8 */
     return fx_wrap_pi_q3_28((int32_t)ctl_round_shift64(d, 1u));
 }
 
-/* fx_sub (saturating a - b) without the call */
+/* fx_sub (saturating a - b) without the call: the overflow flag of one 32-bit subtraction;
+ * on overflow the true difference has a's sign */
 static inline int32_t sub_sat(int32_t a, int32_t b)
 {
-    const int64_t d = (int64_t)a - (int64_t)b;
-    return d > INT32_MAX ? INT32_MAX : d < INT32_MIN ? INT32_MIN : (int32_t)d;
+    int32_t d;
+    if (__builtin_sub_overflow(a, b, &d)) return a < 0 ? INT32_MIN : INT32_MAX;
+    return d;
 }
+
+/* An empty asm that hides a value's range from the optimiser (no instruction), so that the
+ * product below stays one SMULL (GCC 12 otherwise may widen an operand it knows bounds of). */
+#define OPAQUE(x) __asm__("" : "+r"(x))
 
 /* s = ctl_phase(gait, theta1) (ctl_bezier.c), the same value without its two calls:
  * prod = (theta1 - theta1_plus) ds/dtheta1 (Q.55, < 2^63 - 2^32 for any int32 inputs, so
  * prod + 2^24 cannot overflow); for prod > 0 the half-up rounding equals
- * ctl_round_shift64's ties-away one. */
+ * ctl_round_shift64's ties-away one. The difference is formed in 32 bits when it fits
+ * (theta1 in [-pi, pi) and a theta1_plus inside Q2.29's range leave it within +-4 rad in
+ * practice: one SMULL), else in 64 bits. */
 static q1_30_t phase(const gait_fx_t *gait, q2_29_t theta1_rad)
 {
-    const int64_t prod = ((int64_t)theta1_rad - (int64_t)gait->theta1_plus_rad) * (int64_t)gait->ds_dtheta1_per_rad;
+    int32_t d32, ds = gait->ds_dtheta1_per_rad;
+    int64_t prod;
+    if (__builtin_expect(!__builtin_sub_overflow(theta1_rad, gait->theta1_plus_rad, &d32), 1)) {
+        OPAQUE(d32);
+        OPAQUE(ds);
+        prod = (int64_t)d32 * (int64_t)ds;
+    } else {
+        prod = ((int64_t)theta1_rad - (int64_t)gait->theta1_plus_rad) * (int64_t)ds;
+    }
     if (prod <= 0) return 0;
     const int64_t s = (prod + ((int64_t)1 << 24)) >> 25;
     return s > (int64_t)FX_ONE_Q1_30 ? FX_ONE_Q1_30 : (q1_30_t)s;
@@ -96,6 +116,14 @@ bool fw_est_update(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *se
     est->stance_leg = sw;
     est->contact_ticks = 0;
     if (est->swaps < UINT32_MAX) est->swaps++;
-    relabel(est, gait, sensors);
+    /* relabel with the new labels: theta1 and theta2 (and their rates) exchange places,
+     * exactly the values relabel() would compute (same inputs, same functions); s anew */
+    const q2_29_t q0 = est->q_rad[0];
+    const q5_26_t dq0 = est->dq_rad_s[0];
+    est->q_rad[0] = est->q_rad[1];
+    est->q_rad[1] = q0;
+    est->dq_rad_s[0] = est->dq_rad_s[1];
+    est->dq_rad_s[1] = dq0;
+    est->s = phase(gait, est->q_rad[0]);
     return true;
 }

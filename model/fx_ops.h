@@ -72,5 +72,7 @@ void fx_sincos(int32_t angle_q3_28, int32_t *sin_q1_30, int32_t *cos_q1_30);
  * (formed exactly in 64 bits, up to 8 rad): same error bound. */
 void fx_sincos_q2_29(int32_t angle_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30);
 void fx_sincos_diff_q2_29(int32_t a_q2_29, int32_t b_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30);
+/* fx_sincos_q2_29 of angle[i], i = 0..2, into sin[i], cos[i] (bit-identical; no NULLs). */
+void fx_sincos3_q2_29(const int32_t angle_q2_29[3], int32_t sin_q1_30[3], int32_t cos_q1_30[3]);
 
 #endif /* FX_OPS_H */

@@ -48,6 +48,8 @@ static const int32_t SIN_TAB[129] = {
 };
 
 #define H_Q59 INT64_C(7074237752028440)          /* pi/256 * 2^59 = 7074237752028440.28 */
+#define H_HI29 6588397u                           /* H_Q59 = H_HI29 2^30 + H_LO30 exactly */
+#define H_LO30 ((int32_t)340012312)               /* < 2^30 */
 #define INV_H_Q24 ((int32_t)1367130551)          /* 256/pi * 2^24 (int32: one SMULL) */
 #define TWO_PI_Q29 INT64_C(3373259426)           /* 2 pi * 2^29 = 3373259426.13 */
 
@@ -79,17 +81,23 @@ int32_t fx_wrap_pi_q3_28(int32_t angle_q3_28)
 }
 
 /*
- * The shared core: x in 59 fraction bits, |x| < 8 rad (so |x| < 2^62). j from a Q3.28
- * copy of x (floor, error < 2^-28 rad, i.e. < 3e-7 of a step), so |d| <= h/2 + 2^-20.
+ * The shared core, for an angle x = X 2^-29 rad (X an integer, |X| < 2^32: |x| < 8 rad),
+ * given as X's low word x_lo and x_q28 = floor(X / 2), its Q3.28 copy (error < 2^-28 rad,
+ * i.e. < 3e-7 of a step), from which j: so |d| <= h/2 + 2^-20. The callers form both
+ * (for a Q2.29 angle a: X = a).
  */
-static void sincos_q59(int64_t x_q59, int32_t *sin_q1_30, int32_t *cos_q1_30)
+static inline __attribute__((always_inline)) void sincos_core(uint32_t x_lo, int32_t x_q28, int32_t *sin_q1_30,
+                                                               int32_t *cos_q1_30)
 {
-    /* low word of (x >> 31) taken through uint32_t: a plain int32 for the SMULL below
-     * (from "(int32_t)(x >> 31)" GCC 12 derives the high word from x and emits
-     * umull + mla: the 64x64 pitfall) */
-    const int32_t x_q28 = (int32_t)(uint32_t)((uint64_t)x_q59 >> 31);
     const int32_t j = rhu32((int64_t)x_q28 * (int64_t)INV_H_Q24, 52u); /* |j| <= 652 */
-    const int64_t d_q59 = x_q59 - (int64_t)j * H_Q59; /* the one umull of this file */
+    /* d = x - j h in Q.59, exactly: X 2^30 - j H_Q59 = (X - j H_HI29) 2^30 - j H_LO30. The
+     * first factor r is |x - j h| 2^29 + |j| (H_HI29 - h 2^29) < 2^22, so it is exact in
+     * 32-bit wrapping arithmetic whatever X's high word; then one SMULL for j H_LO30 and
+     * no 64x64 multiply (the earlier j * H_Q59 was umull + 2 mla). */
+    int32_t r = (int32_t)(x_lo - (uint32_t)j * H_HI29), jj = j;
+    OPAQUE(r);
+    OPAQUE(jj);
+    const int64_t d_q59 = (int64_t)r * INT64_C(1073741824) - (int64_t)jj * H_LO30;
     const int32_t d = rhu32(d_q59, 21u);             /* Q.38, |d| < 2^31 */
     const uint32_t i = (uint32_t)j & 127u;
     const int32_t sv = SIN_TAB[i], cv = SIN_TAB[128u - i];
@@ -110,6 +118,19 @@ static void sincos_q59(int64_t x_q59, int32_t *sin_q1_30, int32_t *cos_q1_30)
     case 3u: so = -c30; co = s30; break;
     default: break;
     }
+    *sin_q1_30 = so;
+    *cos_q1_30 = co;
+}
+
+/* the core out of line, for the single-angle entry points (NULL outputs skipped) */
+static void sincos_q59(int64_t x_q59, int32_t *sin_q1_30, int32_t *cos_q1_30)
+{
+    /* low word of (x >> 31) taken through uint32_t: a plain int32 for the SMULL in the core
+     * (from "(int32_t)(x >> 31)" GCC 12 derives the high word from x and emits
+     * umull + mla: the 64x64 pitfall) */
+    const int32_t x_q28 = (int32_t)(uint32_t)((uint64_t)x_q59 >> 31);
+    int32_t so, co;
+    sincos_core((uint32_t)((uint64_t)x_q59 >> 30), x_q28, &so, &co);
     if (sin_q1_30 != 0) *sin_q1_30 = so;
     if (cos_q1_30 != 0) *cos_q1_30 = co;
 }
@@ -127,6 +148,16 @@ void fx_sincos(int32_t angle_q3_28, int32_t *sin_q1_30, int32_t *cos_q1_30)
 void fx_sincos_q2_29(int32_t angle_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30)
 {
     sincos_q59((int64_t)angle_q2_29 * INT64_C(1073741824), sin_q1_30, cos_q1_30);
+}
+
+/* Scaling and overflow: as fx_sincos_q2_29 for three angles (the same values bit for bit),
+ * the core inlined: the control step's one trig call (no per-angle call overhead). */
+void fx_sincos3_q2_29(const int32_t angle_q2_29[3], int32_t sin_q1_30[3], int32_t cos_q1_30[3])
+{
+    const int32_t a0 = angle_q2_29[0], a1 = angle_q2_29[1], a2 = angle_q2_29[2];
+    sincos_core((uint32_t)a0, a0 >> 1, &sin_q1_30[0], &cos_q1_30[0]);
+    sincos_core((uint32_t)a1, a1 >> 1, &sin_q1_30[1], &cos_q1_30[1]);
+    sincos_core((uint32_t)a2, a2 >> 1, &sin_q1_30[2], &cos_q1_30[2]);
 }
 
 /* Scaling and overflow: sin and cos of a - b, both Q2.29; the difference (up to 8 rad,

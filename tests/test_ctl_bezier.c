@@ -16,6 +16,7 @@
 #define P28 (2.0 * P29)
 #define P26 (8.0 * P29)
 #define P23 (64.0 * P29)
+#define P22 (128.0 * P29)
 
 static double binom(int n, int k)
 {
@@ -203,6 +204,87 @@ static void test_phase_is_zero_one_at_the_ends_and_clamped(void **state)
     assert_true(labs((long)ctl_phase(g, 0) - (long)FX_Q1_30(0.5)) <= 16);
 }
 
+/*
+ * The fused law's Bezier (ctl_prepare: gait elevated to degree 6, derivative weights
+ * differenced, scaled by s', s'^2 and elevated to degree 6, each weight set stored minus
+ * its midrange c; ctl_law_fast: the degree-6 Bernstein basis from 13 rounded products
+ * and three dot products per output) against the double Bernstein sums. Read through the
+ * law: with q = 0, y_k = -b_k(s), h1_k = -b_k'(s) s'; the curvature -b_k'' s'^2 dtheta1^2
+ * is lf2h_k(dtheta1 = 1) - lf2h_k(dtheta1 = 0) for the law without Coriolis (the rest of
+ * Lf^2 h does not depend on dtheta1; at dtheta1 = 1 the product with dtheta1^2 = 2^23 is
+ * exact).
+ * Bounds. Basis: each B_i = C(6, i) x (a product of two factors rounded once), the
+ * factors s^2, t^2, u = s t (0.5 LSB of Q1.30), s^4, t^4 (1.5), u^2 (0.75, u <= 1/4):
+ * |err B_i| <= 2.5, 8.25, 19.2, 14.4, 19.2, 8.25, 2.5 LSB, sum E = 74.3 LSB of Q1.30. A
+ * sum c + sum_i w_i B_i then errs by <= max_i |w_i| E 2^-30 (|w_i| = distance to the
+ * midrange c) + the weights' own rounding (0.5 LSB of their format; w1 and w2 are scaled
+ * by s' from a value rounded to 0.5 LSB: + 0.5 s', + 0.5 s'^2 LSB) + 0.5 LSB final
+ * rounding (the degree elevation in Q.45 adds < 2^-40 rad). The spreads below keep b'
+ * inside Q5.26 and b'' s'^2 inside Q9.22.
+ */
+static void test_fast_law_bezier_matches_bernstein_reference(void **state)
+{
+    (void)state;
+    srand(4711);
+    const ctl_gains_t gains = {FX_Q16_15(100.0), FX_Q16_15(20.0)};
+    double worst[3] = {0, 0, 0};
+    for (int trial = 0; trial < 2000; trial++) {
+        const int m = 3 + trial % 4;
+        gait_fx_t g = {0};
+        g.degree = m;
+        g.theta1_plus_rad = FX_Q2_29(-0.4);
+        g.theta1_minus_rad = FX_Q2_29(0.4);
+        g.ds_dtheta1_per_rad = FX_Q5_26(1.25);
+        const double sp = g.ds_dtheta1_per_rad * P26;
+        double a[2][GAIT_MAX_DEGREE + 1] = {{0}};
+        for (int k = 0; k < 2; k++) {
+            const double c = urand(-2.0, 2.0), spread = (trial % 3 == 0) ? 0.5 : 0.15;
+            for (int i = 0; i <= m; i++) {
+                g.alpha_rad[k][i] = (q2_29_t)lround((c + urand(-spread, spread)) / P29);
+                a[k][i] = g.alpha_rad[k][i] * P29;
+            }
+        }
+        ctl_prep_t prep;
+        ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
+        assert_false(prep.bad);
+        const q1_30_t s_fx = (trial % 50 == 0) ? (trial % 100 == 0 ? 0 : FX_ONE_Q1_30)
+                                               : (q1_30_t)lround(urand(0.0, 1.0) * 1073741824.0);
+        const double s = s_fx / 1073741824.0;
+        const q2_29_t q[3] = {0, 0, 0};
+        const q5_26_t dq0[3] = {0, 0, 0}, dq1[3] = {FX_Q5_26(1.0), 0, 0};
+        ctl_trig_t t;
+        ctl_trig(q, &t);
+        ctl_out_t o0, o1;
+        (void)ctl_law_fast(&prep, false, s_fx, q, dq0, &t, &o0);
+        (void)ctl_law_fast(&prep, false, s_fx, q, dq1, &t, &o1);
+        for (int k = 0; k < 2; k++) {
+            double b, db, d2b, lo = a[k][0], hi = a[k][0];
+            ref_bezier(a[k], m, s, &b, &db, &d2b);
+            for (int i = 1; i <= m; i++) {
+                lo = fmin(lo, a[k][i]);
+                hi = fmax(hi, a[k][i]);
+            }
+            /* largest |w_i - c| of the three sets: half the spread of alpha, of M times its
+             * differences (s'), of M (M - 1) times its second differences (s'^2) */
+            const double r0 = 0.5 * (hi - lo), r1 = GAIT_MAX_DEGREE * 2.0 * r0 * sp;
+            const double r2 = GAIT_MAX_DEGREE * (GAIT_MAX_DEGREE - 1) * 4.0 * r0 * sp * sp, e = 74.3 / 1073741824.0;
+            const double tol_b = r0 * e + 1.0 * P29 + 1e-12;
+            const double tol_h = r1 * e + (1.0 + 0.5 * sp) * P26 + 1e-12;
+            const double tol_c = r2 * e + (1.0 + 0.5 * sp * sp) * P22 + 1e-11;
+            const double eb = fabs(-o0.y_rad[k] * P29 - b), eh = fabs(o0.h1_rad[k] * P26 + db * sp);
+            const double ec = fabs((double)(o1.lf2h_rad_s2[k] - o0.lf2h_rad_s2[k]) * P23 + d2b * sp * sp);
+            assert_true(eb <= tol_b);
+            assert_true(eh <= tol_h);
+            assert_true(ec <= tol_c);
+            worst[0] = fmax(worst[0], eb / P29);
+            worst[1] = fmax(worst[1], eh / P26);
+            worst[2] = fmax(worst[2], ec / P22);
+        }
+    }
+    print_message("fast law: worst errors b %.2f LSB(Q2.29), b' s' %.2f LSB(Q5.26), b'' s'^2 %.2f LSB(Q9.22)\n",
+                  worst[0], worst[1], worst[2]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -212,6 +294,7 @@ int main(void)
         cmocka_unit_test(test_bezier_derivatives_saturate_out_of_range),
         cmocka_unit_test(test_book_gait_header_equals_book_polynomials),
         cmocka_unit_test(test_phase_is_zero_one_at_the_ends_and_clamped),
+        cmocka_unit_test(test_fast_law_bezier_matches_bernstein_reference),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
