@@ -80,8 +80,22 @@ ctl_err_t ctl_linearise(const gait_fx_t *gait, const model_fx_params_t *model, c
                         const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], const q9_22_t bias_nm[3],
                         ctl_out_t *out);
 
-/* Clip each |u_i| to u_max_nm (> 0) in place; true when any was clipped. */
-bool ctl_saturate(q9_22_t u_nm[2], q9_22_t u_max_nm);
+/* Clip each |u_i| to u_max_nm (> 0) in place; true when any was clipped. Inline: fw_step
+ * calls it every tick. */
+static inline bool ctl_saturate(q9_22_t u_nm[2], q9_22_t u_max_nm)
+{
+    bool clipped = false;
+    for (int i = 0; i < 2; i++) {
+        if (u_nm[i] > u_max_nm) {
+            u_nm[i] = u_max_nm;
+            clipped = true;
+        } else if (u_nm[i] < -u_max_nm) {
+            u_nm[i] = -u_max_nm;
+            clipped = true;
+        }
+    }
+    return clipped;
+}
 
 /* 64-bit helpers (ctl_math.c): round(x / 2^n) ties away from zero, n in [0, 62]; and
  * round(num / den) saturated to int32 (den == 0 gives 0). */
@@ -113,15 +127,15 @@ typedef struct {
     q7_24_t np12, np13;                               /* -p12, -p13 */
     int64_t p0_q54;                                   /* p0 2^30 + 2^29 (det D, Q.54, with the half) */
     int64_t a00_q55, a11_q55;                         /* (2 inv_d33) 2^27 + 2^26, (-2 inv_d22) 2^27 + 2^26 */
-    q16_15_t kd8;                                     /* 8 Kd (raw < 2^31: Kd < 8192 /s, else bad) */
+    q16_15_t nkp, nkd8;                               /* -Kp, -8 Kd (raw: Kd < 8192 /s, else bad) */
     bool bad;                                         /* a weight or constant saturated: the law returns ENUMERIC */
 } ctl_prep_t;
 
-/* sin and cos of theta1..3 (Q1.30) and, by the angle-difference identities, of
- * theta1 - theta2 and theta1 - theta3 (error <= 2 x 2 x FX_TRIG_MAX_ERR_LSB + 1/2 LSB). */
+/* sin and cos of theta1..3 (Q1.30, fx_sincos3_q2_29: error <= FX_TRIG_MAX_ERR_LSB); the
+ * law forms those of theta1 - theta2 and theta1 - theta3 by the angle-difference
+ * identities (error <= 2 x 2 x FX_TRIG_MAX_ERR_LSB + 1/2 LSB). */
 typedef struct {
     q1_30_t sin_q[3], cos_q[3];                       /* sin, cos of theta1, theta2, theta3 */
-    q1_30_t s12, c12, s13, c13;
 } ctl_trig_t;
 
 void ctl_prepare(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *prep);

@@ -87,16 +87,22 @@ static inline int32_t ctl_recip(uint32_t x, unsigned *e)
     return (int32_t)(((int64_t)r0 << 14) + (((int64_t)r0 * (int64_t)e3) >> 30));
 }
 
-void ctl_trig(const q2_29_t q[3], ctl_trig_t *t)
+void ctl_trig(const q2_29_t q[3], ctl_trig_t *t) { fx_sincos3_q2_29(q, t->sin_q, t->cos_q); }
+
+/* sin and cos of theta1 - theta2 and theta1 - theta3 by the difference identities
+ * sin(a - b) = sa cb - ca sb, cos(a - b) = ca cb + sa sb: Q.60, |.| <= 2^61, rounded once
+ * to Q1.30 (error <= 2 x 2 x FX_TRIG_MAX_ERR_LSB + 1/2 LSB) */
+typedef struct {
+    q1_30_t s12, c12, s13, c13;
+} ctl_diff_t;
+static inline void trig_diff(const ctl_trig_t *t, ctl_diff_t *d)
 {
-    fx_sincos3_q2_29(q, t->sin_q, t->cos_q);
     const int32_t s1 = t->sin_q[0], c1 = t->cos_q[0], s2 = t->sin_q[1], c2 = t->cos_q[1];
     const int32_t s3 = t->sin_q[2], c3 = t->cos_q[2];
-    /* sin(a - b) = sa cb - ca sb, cos(a - b) = ca cb + sa sb: Q.60, |.| <= 2^61 */
-    t->s12 = (int32_t)rs((int64_t)s1 * c2 - (int64_t)c1 * s2, 30u);
-    t->c12 = (int32_t)rs((int64_t)c1 * c2 + (int64_t)s1 * s2, 30u);
-    t->s13 = (int32_t)rs((int64_t)s1 * c3 - (int64_t)c1 * s3, 30u);
-    t->c13 = (int32_t)rs((int64_t)c1 * c3 + (int64_t)s1 * s3, 30u);
+    d->s12 = (int32_t)rs((int64_t)s1 * c2 - (int64_t)c1 * s2, 30u);
+    d->c12 = (int32_t)rs((int64_t)c1 * c2 + (int64_t)s1 * s2, 30u);
+    d->s13 = (int32_t)rs((int64_t)s1 * c3 - (int64_t)c1 * s3, 30u);
+    d->c13 = (int32_t)rs((int64_t)c1 * c3 + (int64_t)s1 * s3, 30u);
 }
 
 /* round(n / d), ties away from zero, d > 0 (prep time only: one 64-bit division) */
@@ -119,6 +125,9 @@ static void elevate(int64_t a[GAIT_MAX_DEGREE + 1], int32_t m)
     }
 }
 
+/* sat() out of line, for the prep-time code (keeps ctl_prepare small; not per tick) */
+static int32_t __attribute__((noinline)) psat(int64_t x, int *bad) { return sat(x, bad); }
+
 void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *p)
 {
     static const ctl_prep_t zero = {0};
@@ -131,17 +140,18 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     if (m < 3 || m > GAIT_MAX_DEGREE) { p->bad = true; return; }
     p->degree = m;
     int bad = 0;
-    p->ng1c = sat(-(int64_t)model->g1c, &bad);
-    p->ng3c = sat(-(int64_t)model->g3c, &bad);
-    p->nef = sat(-(int64_t)model->ef, &bad);
-    p->ncf13 = sat(-(int64_t)model->cf13, &bad);
-    p->np12 = sat(-(int64_t)model->p12, &bad);
-    p->np13 = sat(-(int64_t)model->p13, &bad);
+    p->ng1c = psat(-(int64_t)model->g1c, &bad);
+    p->ng3c = psat(-(int64_t)model->g3c, &bad);
+    p->nef = psat(-(int64_t)model->ef, &bad);
+    p->ncf13 = psat(-(int64_t)model->cf13, &bad);
+    p->np12 = psat(-(int64_t)model->p12, &bad);
+    p->np13 = psat(-(int64_t)model->p13, &bad);
     p->p0_q54 = (int64_t)model->p0 * ONE30 + (ONE30 >> 1);                         /* |.| < 2^61 */
     p->a00_q55 = 2 * (int64_t)model->inv_d33 * ((int64_t)1 << 27) + ((int64_t)1 << 26); /* < 2^59 */
     p->a11_q55 = -2 * (int64_t)model->inv_d22 * ((int64_t)1 << 27) + ((int64_t)1 << 26);
-    p->kd8 = sat((int64_t)gains->kd_per_s * 8, &bad);
-    const int32_t sp2 = sat(mr(g->ds_dtheta1_per_rad, g->ds_dtheta1_per_rad, 26u), &bad); /* Q5.26 */
+    p->nkp = psat(-(int64_t)gains->kp_per_s2, &bad);
+    p->nkd8 = psat(-(int64_t)gains->kd_per_s * 8, &bad);
+    const int32_t sp2 = psat(mr(g->ds_dtheta1_per_rad, g->ds_dtheta1_per_rad, 26u), &bad); /* Q5.26 */
     const int64_t mm = GAIT_MAX_DEGREE;
     for (int k = 0; k < GAIT_NOUT; k++) {
         /* a: alpha (Q.45, |a| < 2^47) elevated to degree M = 6; d1: M (a_{i+1} - a_i), the
@@ -157,13 +167,13 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
         elevate(d1, GAIT_MAX_DEGREE - 1);
         elevate(d2, GAIT_MAX_DEGREE - 2);
         for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
-            p->w0_rad[k][i] = sat(rs(a[i], 16u), &bad);
+            p->w0_rad[k][i] = psat(rs(a[i], 16u), &bad);
             /* -M d1 s': (Q.45) -> Q5.26, x s' (Q5.26) = Q.52 -> Q5.26 */
-            const int32_t d1m = sat(rs(d1[i], 19u), &bad);
-            p->w1_rad[k][i] = sat(-mr(d1m, g->ds_dtheta1_per_rad, 26u), &bad);
+            const int32_t d1m = psat(rs(d1[i], 19u), &bad);
+            p->w1_rad[k][i] = psat(-mr(d1m, g->ds_dtheta1_per_rad, 26u), &bad);
             /* -M (M-1) d2 s'^2: (Q.45) -> Q8.23, x s'^2 (Q5.26) = Q.49 -> Q9.22 */
-            const int32_t d2m = sat(rs(d2[i], 22u), &bad);
-            p->w2_rad[k][i] = sat(-mr(d2m, sp2, 27u), &bad);
+            const int32_t d2m = psat(rs(d2[i], 22u), &bad);
+            p->w2_rad[k][i] = psat(-mr(d2m, sp2, 27u), &bad);
         }
         int32_t *w[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
         for (int j = 0; j < 3; j++) { /* offset c = floor((max + min) / 2): |w_i - c| < 2^31 */
@@ -183,21 +193,25 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
 /* Bernstein basis of degree 6 at s (Q1.30): B_i = C(6, i) s^i t^(6 - i), t = 1 - s, each
  * in [0, 1]; 13 products from s^2, t^2 and u = s t:
  *   B0 = t^4 t^2, B1 = 6 u t^4, B2 = 15 u^2 t^2, B3 = 20 u^2 u, B4 = 15 u^2 s^2,
- *   B5 = 6 u s^4, B6 = s^4 s^2  (t^4 = t^2 t^2, s^4 = s^2 s^2),
- * each product rounded once (half up, 0.5 LSB), the binomial factor applied after the last
- * rounding. Each value is a chain of at most three roundings of factors <= 1, so the error
- * of B_i is <= C(6, i) 1.5 LSB of Q1.30 (B0, B6: 1.5 LSB; B3: 30 LSB = 2.8e-8). Written as
- * scalars so the seven values stay in registers for the six dot products. */
+ *   B5 = 6 u s^4, B6 = s^4 s^2  (t^4 = t^2 t^2, s^4 = s^2 s^2).
+ * u <= 1/4 and u^2 <= 1/16 leave room for finer formats: u in Q.32 (< 2^30) and u^2 in
+ * Q.34 (< 2^30), so that B1, B5 (Q.32 x Q1.30 = Q.62 -> Q1.30) are the rounded high word
+ * of one SMLAL and B2, B3, B4 (Q.64 / Q.66 -> Q1.30) that high word shifted by 2 / 4.
+ * Each product is rounded once (half up, 0.5 LSB of its format), the binomial factor
+ * applied after the last rounding. Errors in LSB of Q1.30: s^2, t^2 0.5; s^4, t^4 1.5;
+ * u 0.125; u^2 0.094; so |err B_i| <= 2.5, 6.0, 9.4, 10.6, 9.4, 6.0, 2.5 (sum 46.4 LSB =
+ * 4.3e-8). Written as scalars so the values can stay in registers for the six dot
+ * products. */
 #define BASES6(s)                                                                                \
     const int32_t t_ = ONE30 - (s);                                                              \
-    const int32_t u_ = (int32_t)mr((s), t_, 30u);                                                \
+    const int32_t u_ = (int32_t)mr((s), t_, 28u);                           /* Q.32 */           \
     const int32_t s2_ = (int32_t)mr((s), (s), 30u), t2_ = (int32_t)mr(t_, t_, 30u);              \
     const int32_t s4_ = (int32_t)mr(s2_, s2_, 30u), t4_ = (int32_t)mr(t2_, t2_, 30u);            \
-    const int32_t u2_ = (int32_t)mr(u_, u_, 30u);                                                \
+    const int32_t u2_ = (int32_t)mr(u_, u_, 30u);                           /* Q.34 */           \
     const int32_t B0 = (int32_t)mr(t4_, t2_, 30u), B6 = (int32_t)mr(s4_, s2_, 30u);              \
-    const int32_t B1 = 6 * (int32_t)mr(u_, t4_, 30u), B5 = 6 * (int32_t)mr(u_, s4_, 30u);        \
-    const int32_t B2 = 15 * (int32_t)mr(u2_, t2_, 30u), B4 = 15 * (int32_t)mr(u2_, s2_, 30u);    \
-    const int32_t B3 = 20 * (int32_t)mr(u2_, u_, 30u)
+    const int32_t B1 = 6 * (int32_t)mr(u_, t4_, 32u), B5 = 6 * (int32_t)mr(u_, s4_, 32u);        \
+    const int32_t B2 = 15 * (int32_t)mr(u2_, t2_, 34u), B4 = 15 * (int32_t)mr(u2_, s2_, 34u);    \
+    const int32_t B3 = 20 * (int32_t)mr(u2_, u_, 36u)
 
 /* (off + sum_i w[i] B_i) / 2^30, off = c 2^30 + 2^29 (the set's offset and the rounding
  * half: ctl_prepare), so c + sum_i w[i] B_i / 2^30 rounded half up; written out (GCC -O2
@@ -235,8 +249,8 @@ static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
 
 /* bias = C dq (eq 4, when coriolis) + G (eq 5), Q9.22 N m; each term rounded to Q9.22 and
  * summed in int64 (|term| < 2^37), the row saturated once. */
-static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const q5_26_t dq[3], int32_t b[3],
-                 int *bad)
+static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const ctl_diff_t *td, const q5_26_t dq[3],
+                 int32_t b[3], int *bad)
 {
     const model_fx_params_t *m = &p->model;
     /* G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 -> Q9.22 (negated constants from ctl_prepare) */
@@ -247,7 +261,7 @@ static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
          * dq^2 < 1024 < 2^11: never saturates; rounding 2^-21 (rad/s)^2) */
         const int32_t w1 = (int32_t)mr(dq[0], dq[0], 32u), w2 = (int32_t)mr(dq[1], dq[1], 32u);
         const int32_t w3 = (int32_t)mr(dq[2], dq[2], 32u);
-        const int32_t k12 = (int32_t)mr(m->d12c, t->s12, 30u), k13 = (int32_t)mr(m->d13c, t->s13, 30u);
+        const int32_t k12 = (int32_t)mr(m->d12c, td->s12, 30u), k13 = (int32_t)mr(m->d13c, td->s13, 30u);
         /* k dq^2: Q6.25 x Q11.20 = Q.45 (< 2^61) -> Q9.22 */
         b1 += mr(k13, w3, 23u) - mr(k12, w2, 23u);
         b2 += mr(k12, w1, 23u);
@@ -298,6 +312,21 @@ static inline int32_t sub_sat(int32_t a, int32_t b, int *bad)
 /* round(x / 2), half up, in 32 bits: floor(x / 2) plus the dropped bit (no overflow) */
 static inline int32_t half(int32_t x) { return (x >> 1) + (x & 1); }
 
+/* Output k's commands: Lf^2 h = curv - H_k D^-1 bias, v = -Kp y - Kd dy, and w = v - Lf^2 h
+ * (returned), all Q8.23, saturating quietly (*clipped). H_k D^-1 bias = g x1 + b_a / D_aa:
+ * g (Q5.26) x x1 (Q8.23) = Q.49, plus inv_d (Q4.27) x b_a (Q9.22) = Q.49 (< 2^61 each). */
+static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_t curv, q5_26_t g, q8_23_t x1,
+                              q4_27_t inv_d, q9_22_t b_a, int *clipped)
+{
+    const int64_t l49 = mul(g, x1) + mul(inv_d, b_a);
+    out->lf2h_rad_s2[k] = sat((int64_t)curv - rs(l49, 26u), clipped);
+    /* v = -Kp y - Kd dy: Q16.15 x Q2.29 = Q.44; 8 Kd (Q16.15) x Q5.26 = Q.44; < 2^61 each;
+     * -Kp and -8 Kd from ctl_prepare */
+    const int64_t v44 = mul(p->nkp, out->y_rad[k]) + mul(p->nkd8, out->dy_rad_s[k]);
+    out->v_rad_s2[k] = sat(rs(v44, 21u), clipped);
+    return sub_sat(out->v_rad_s2[k], out->lf2h_rad_s2[k], clipped);
+}
+
 ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3],
                        const ctl_trig_t *t, ctl_out_t *out)
 {
@@ -308,18 +337,20 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     out->u_nm[0] = 0;
     out->u_nm[1] = 0;
     int32_t be[3];
-    bias(p, coriolis, t, dq, be, &bad);
+    ctl_diff_t td;
+    trig_diff(t, &td);
+    bias(p, coriolis, t, &td, dq, be, &bad);
     /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3): Q.54, each term < 2^61; p0_q54 carries
      * the rounding half */
-    const int32_t c12sq = (int32_t)mr(t->c12, t->c12, 30u), c13sq = (int32_t)mr(t->c13, t->c13, 30u);
+    const int32_t c12sq = (int32_t)mr(td.c12, td.c12, 30u), c13sq = (int32_t)mr(td.c13, td.c13, 30u);
     const int64_t det54 = p->p0_q54 + mul(p->np12, c12sq) + mul(p->np13, c13sq);
     const int32_t det = sat(det54 >> 30, &bad); /* Q7.24 */
     if (det <= 0) return CTL_ENUMERIC;
     unsigned ed = 0;
     const int32_t rd = ctl_recip((uint32_t)det, &ed); /* 1/det_raw = rd 2^-ed */
     /* cofactor terms, Q4.27 (nk3 = -k3) */
-    const int32_t k2 = (int32_t)mr(mp->cf12, t->c12, 30u), nk3 = (int32_t)mr(p->ncf13, t->c13, 30u);
-    const int32_t e12 = (int32_t)mr(mp->r12, t->c12, 30u), e13 = (int32_t)mr(mp->r13, t->c13, 30u);
+    const int32_t k2 = (int32_t)mr(mp->cf12, td.c12, 30u), nk3 = (int32_t)mr(p->ncf13, td.c13, 30u);
+    const int32_t e12 = (int32_t)mr(mp->r12, td.c12, 30u), e13 = (int32_t)mr(mp->r13, td.c13, 30u);
     const int32_t n1 = add_sat(p->nef, nk3, &bad), n2 = sub_sat(nk3, k2, &bad); /* -ef - k3, -k2 - k3 */
     /* n(bias) = ef b1 + k2 b2 - k3 b3: Q4.27 x Q9.22 = Q.49 (< 2^61.2) -> Q.19 */
     const int64_t nb49 = mul(mp->ef, be[0]) + mul(k2, be[1]) + mul(nk3, be[2]);
@@ -341,20 +372,13 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
      * overflows int64: a b <= 2^62 and c d >= -2^62 + 2^31, so |a b - c d| <= 2^63 - 2^31 */
     const int64_t d56 = mul(a[0][0], a[1][1]) - mul(a[0][1], a[1][0]);
     out->det_lglfh = sat(rs(d56, 30u), &bad);
-    /* H D^-1 bias (Q8.23): g x1 (Q5.26 x Q8.23 = Q.49) + b / D (Q4.27 x Q9.22 = Q.49) */
-    q8_23_t w[2];
     /* Lf^2 h, v and w are commands, not model intermediates: like ctl_linearise they
      * saturate quietly (the torque limit then clips u); a single stale sample at an impact
      * drives them past Q8.23 and must not be a numeric fault. */
     int clipped = 0;
-    for (int k = 0; k < 2; k++) {
-        const int64_t l49 = mul(k == 0 ? g0 : g1, mb) + mul(k == 0 ? mp->inv_d33 : mp->inv_d22, be[k == 0 ? 2 : 1]);
-        out->lf2h_rad_s2[k] = sat((int64_t)curv[k] - rs(l49, 26u), &clipped);
-        /* v = -Kp y - Kd dy: Q16.15 x Q2.29 = Q.44; Q16.15 x Q5.26 = Q.41 (x 8 -> Q.44); < 2^61 */
-        const int64_t v44 = mul(p->gains.kp_per_s2, out->y_rad[k]) + mul(p->kd8, out->dy_rad_s[k]);
-        out->v_rad_s2[k] = sat(-rs(v44, 21u), &clipped);
-        w[k] = sub_sat(out->v_rad_s2[k], out->lf2h_rad_s2[k], &clipped);
-    }
+    q8_23_t w[2];
+    w[0] = command(p, out, 0, curv[0], g0, mb, mp->inv_d33, be[2], &clipped);
+    w[1] = command(p, out, 1, curv[1], g1, mb, mp->inv_d22, be[1], &clipped);
     if (bad) return CTL_ENUMERIC;
     const int32_t da = out->det_lglfh;
     if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) return CTL_ESINGULAR;

@@ -126,18 +126,3 @@ ctl_err_t ctl_ctc(const gait_fx_t *gait, const model_fx_params_t *model, const c
 {
     return law(gait, model, gains, false, q_rad, dq_rad_s, out);
 }
-
-bool ctl_saturate(q9_22_t u_nm[2], q9_22_t u_max_nm)
-{
-    bool clipped = false;
-    for (int i = 0; i < 2; i++) {
-        if (u_nm[i] > u_max_nm) {
-            u_nm[i] = u_max_nm;
-            clipped = true;
-        } else if (u_nm[i] < -u_max_nm) {
-            u_nm[i] = -u_max_nm;
-            clipped = true;
-        }
-    }
-    return clipped;
-}

@@ -58,20 +58,35 @@ static inline int32_t sub_sat(int32_t a, int32_t b)
  * ctl_round_shift64's ties-away one. The difference is formed in 32 bits when it fits
  * (theta1 in [-pi, pi) and a theta1_plus inside Q2.29's range leave it within +-4 rad in
  * practice: one SMULL), else in 64 bits. */
-static q1_30_t phase(const gait_fx_t *gait, q2_29_t theta1_rad)
+/* prod (Q.55) -> s: clamped to [0, 1], rounded half up */
+static inline q1_30_t phase_of(int64_t prod)
 {
-    int32_t d32, ds = gait->ds_dtheta1_per_rad;
-    int64_t prod;
-    if (__builtin_expect(!__builtin_sub_overflow(theta1_rad, gait->theta1_plus_rad, &d32), 1)) {
-        OPAQUE(d32);
-        OPAQUE(ds);
-        prod = (int64_t)d32 * (int64_t)ds;
-    } else {
-        prod = ((int64_t)theta1_rad - (int64_t)gait->theta1_plus_rad) * (int64_t)ds;
-    }
     if (prod <= 0) return 0;
     const int64_t s = (prod + ((int64_t)1 << 24)) >> 25;
     return s > (int64_t)FX_ONE_Q1_30 ? FX_ONE_Q1_30 : (q1_30_t)s;
+}
+
+/* the difference beyond int32 (never near the gait). |d| < 2^32: d = dh 2^16
+ * + dl, |dh| <= 2^16, 0 <= dl < 2^16, two SMULLs (exact; 0 < ds < 2^31 for a validated
+ * gait, so |dh ds 2^16| < 2^63) */
+static inline __attribute__((always_inline)) q1_30_t phase_wide(const gait_fx_t *gait, q2_29_t theta1_rad)
+{
+    const int64_t d = (int64_t)theta1_rad - (int64_t)gait->theta1_plus_rad;
+    int32_t dh = (int32_t)(d >> 16), dl = (int32_t)(d & 0xFFFF), ds = gait->ds_dtheta1_per_rad;
+    OPAQUE(dh);
+    OPAQUE(dl);
+    OPAQUE(ds);
+    return phase_of((int64_t)dh * (int64_t)ds * 65536 + (int64_t)dl * (int64_t)ds);
+}
+
+static inline __attribute__((always_inline)) q1_30_t phase(const gait_fx_t *gait, q2_29_t theta1_rad)
+{
+    int32_t d32, ds = gait->ds_dtheta1_per_rad;
+    if (__builtin_expect(__builtin_sub_overflow(theta1_rad, gait->theta1_plus_rad, &d32), 0))
+        return phase_wide(gait, theta1_rad);
+    OPAQUE(d32);
+    OPAQUE(ds);
+    return phase_of((int64_t)d32 * (int64_t)ds);
 }
 
 static void relabel(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *sn)

@@ -214,8 +214,8 @@ static void test_phase_is_zero_one_at_the_ends_and_clamped(void **state)
  * Lf^2 h does not depend on dtheta1; at dtheta1 = 1 the product with dtheta1^2 = 2^23 is
  * exact).
  * Bounds. Basis: each B_i = C(6, i) x (a product of two factors rounded once), the
- * factors s^2, t^2, u = s t (0.5 LSB of Q1.30), s^4, t^4 (1.5), u^2 (0.75, u <= 1/4):
- * |err B_i| <= 2.5, 8.25, 19.2, 14.4, 19.2, 8.25, 2.5 LSB, sum E = 74.3 LSB of Q1.30. A
+ * factors s^2, t^2 (0.5 LSB of Q1.30), s^4, t^4 (1.5), u = s t (Q.32: 0.125), u^2 (Q.34:
+ * 0.094): |err B_i| <= 2.5, 6.0, 9.4, 10.6, 9.4, 6.0, 2.5 LSB, sum E = 46.4 LSB of Q1.30. A
  * sum c + sum_i w_i B_i then errs by <= max_i |w_i| E 2^-30 (|w_i| = distance to the
  * midrange c) + the weights' own rounding (0.5 LSB of their format; w1 and w2 are scaled
  * by s' from a value rounded to 0.5 LSB: + 0.5 s', + 0.5 s'^2 LSB) + 0.5 LSB final
@@ -267,7 +267,7 @@ static void test_fast_law_bezier_matches_bernstein_reference(void **state)
             /* largest |w_i - c| of the three sets: half the spread of alpha, of M times its
              * differences (s'), of M (M - 1) times its second differences (s'^2) */
             const double r0 = 0.5 * (hi - lo), r1 = GAIT_MAX_DEGREE * 2.0 * r0 * sp;
-            const double r2 = GAIT_MAX_DEGREE * (GAIT_MAX_DEGREE - 1) * 4.0 * r0 * sp * sp, e = 74.3 / 1073741824.0;
+            const double r2 = GAIT_MAX_DEGREE * (GAIT_MAX_DEGREE - 1) * 4.0 * r0 * sp * sp, e = 46.4 / 1073741824.0;
             const double tol_b = r0 * e + 1.0 * P29 + 1e-12;
             const double tol_h = r1 * e + (1.0 + 0.5 * sp) * P26 + 1e-12;
             const double tol_c = r2 * e + (1.0 + 0.5 * sp * sp) * P22 + 1e-11;

@@ -297,15 +297,11 @@ static void test_out_of_range_command_saturates_instead_of_faulting(void **state
 }
 
 /* ctl_trig: sin and cos of theta1..3 through fx_sincos3_q2_29 (the trig core inlined
- * three times) are bit for bit fx_sincos_q2_29's, over angles spanning all of Q2.29; the
- * differences theta1 - theta2, theta1 - theta3 by the identities are within their stated
- * bound (2 x 2 x FX_TRIG_MAX_ERR_LSB + 1/2 LSB of the exact value) of fx_sincos_diff_q2_29
- * (itself within FX_TRIG_MAX_ERR_LSB). */
+ * three times) are bit for bit fx_sincos_q2_29's, over angles spanning all of Q2.29. */
 static void test_trig_matches_single_angle_trig(void **state)
 {
     (void)state;
     srand(99);
-    const long tol = 2 * 2 * FX_TRIG_MAX_ERR_LSB + 1 + FX_TRIG_MAX_ERR_LSB;
     for (int n = 0; n < 20000; n++) {
         q2_29_t q[3];
         for (int i = 0; i < 3; i++) q[i] = (q2_29_t)lround(urand(-4.0, 4.0 - P29) / P29);
@@ -318,13 +314,6 @@ static void test_trig_matches_single_angle_trig(void **state)
             assert_int_equal(t.sin_q[i], sv);
             assert_int_equal(t.cos_q[i], cv);
         }
-        q1_30_t s12, c12, s13, c13;
-        fx_sincos_diff_q2_29(q[0], q[1], &s12, &c12);
-        fx_sincos_diff_q2_29(q[0], q[2], &s13, &c13);
-        assert_true(labs((long)t.s12 - (long)s12) <= tol);
-        assert_true(labs((long)t.c12 - (long)c12) <= tol);
-        assert_true(labs((long)t.s13 - (long)s13) <= tol);
-        assert_true(labs((long)t.c13 - (long)c13) <= tol);
     }
 }
 
