@@ -112,7 +112,7 @@ static ctl_err_t law(const gait_fx_t *gait, const model_fx_params_t *model, cons
     ctl_prepare(gait, model, gains, &prep);
     ctl_trig_t t;
     ctl_trig(q_rad, &t);
-    return ctl_law_fast(&prep, coriolis, q_rad, dq_rad_s, &t, out);
+    return ctl_law_fast(&prep, coriolis, ctl_phase(gait, q_rad[0]), q_rad, dq_rad_s, &t, out);
 }
 
 ctl_err_t ctl_hzd(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
@@ -125,19 +125,4 @@ ctl_err_t ctl_ctc(const gait_fx_t *gait, const model_fx_params_t *model, const c
                   const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out)
 {
     return law(gait, model, gains, false, q_rad, dq_rad_s, out);
-}
-
-bool ctl_saturate(q9_22_t u_nm[2], q9_22_t u_max_nm)
-{
-    bool clipped = false;
-    for (int i = 0; i < 2; i++) {
-        if (u_nm[i] > u_max_nm) {
-            u_nm[i] = u_max_nm;
-            clipped = true;
-        } else if (u_nm[i] < -u_max_nm) {
-            u_nm[i] = -u_max_nm;
-            clipped = true;
-        }
-    }
-    return clipped;
 }

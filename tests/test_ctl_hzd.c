@@ -289,6 +289,27 @@ static void test_out_of_range_command_saturates_instead_of_faulting(void **state
     assert_int_equal(ctl_ctc(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
 }
 
+/* ctl_trig: sin and cos of theta1..3 through fx_sincos3_q2_29 (the trig core inlined
+ * three times) are bit for bit fx_sincos_q2_29's, over angles spanning all of Q2.29. */
+static void test_trig_matches_single_angle_trig(void **state)
+{
+    (void)state;
+    srand(99);
+    for (int n = 0; n < 20000; n++) {
+        q2_29_t q[3];
+        for (int i = 0; i < 3; i++) q[i] = (q2_29_t)lround(urand(-4.0, 4.0 - P29) / P29);
+        if (n < 8) q[n % 3] = (n < 3) ? INT32_MIN : INT32_MAX; /* the ends of the format */
+        ctl_trig_t t;
+        ctl_trig(q, &t);
+        for (int i = 0; i < 3; i++) {
+            q1_30_t sv, cv;
+            fx_sincos_q2_29(q[i], &sv, &cv);
+            assert_int_equal(t.sin_q[i], sv);
+            assert_int_equal(t.cos_q[i], cv);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -298,6 +319,7 @@ int main(void)
         cmocka_unit_test(test_singular_decoupling_is_reported_and_gives_zero_torque),
         cmocka_unit_test(test_saturation_clips_at_u_max_and_reports_it),
         cmocka_unit_test(test_out_of_range_command_saturates_instead_of_faulting),
+        cmocka_unit_test(test_trig_matches_single_angle_trig),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
