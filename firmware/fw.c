@@ -103,6 +103,7 @@ fw_err_t fw_set_model_params(fw_t *fw, const model_fx_params_t *m)
         !product_matches(m->r13, 27u, m->d33, 25u, m->d13c, 25u))
         return FW_EMODEL;
     fw->model = *m;
+    ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep); /* the law's constants come from the model */
     return FW_OK;
 }
 

@@ -19,7 +19,9 @@
 static const char USAGE[] =
     "usage: biped-benchctl [--runs N] [--iters N] [--help]\n"
     "  Times the controller on the host: ns per fw_step (fixed point, whole firmware step in\n"
-    "  WALK), per ctl_hzd (fixed-point control law alone) and per ref_ctl_step (double\n"
+    "  WALK), per fixed-point control law alone (ctl_trig + ctl_law_fast on constants\n"
+    "  prepared once, as fw_step runs it), per ctl_hzd (the stateless API: it also redoes\n"
+    "  ctl_prepare, the gait's degree elevation, every call) and per ref_ctl_step (double\n"
     "  reference, host_sim/ref_ctl.c), over states on the default gait. Prints the median\n"
     "  of N runs (default 7) of M steps each (default 20000). Timing figures only: nothing\n"
     "  here passes or fails on speed.\n";
@@ -130,7 +132,11 @@ int main(int argc, char **argv)
     ref_ctl_cfg_default(&rc);
 
     static const ctl_gains_t gains = {FX_Q16_15(100.0), FX_Q16_15(20.0)};
-    double t_fw[MAX_RUNS], t_ctl[MAX_RUNS], t_ref[MAX_RUNS];
+    double t_fw[MAX_RUNS], t_law[MAX_RUNS], t_ctl[MAX_RUNS], t_ref[MAX_RUNS];
+    ctl_prep_t prep;
+    ctl_prepare(g, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
+    q1_30_t sf[NSTATES];
+    for (int n = 0; n < NSTATES; n++) sf[n] = ctl_phase(g, qf[n][0]);
     volatile int32_t sink = 0;
     volatile double dsink = 0.0;
     for (int r = 0; r < runs; r++) {
@@ -158,6 +164,15 @@ int main(int argc, char **argv)
         }
         t0 = now_ns();
         for (int i = 0; i < iters; i++) {
+            ctl_trig_t tr;
+            ctl_out_t out;
+            ctl_trig(qf[i % NSTATES], &tr);
+            (void)ctl_law_fast(&prep, true, sf[i % NSTATES], qf[i % NSTATES], dqf[i % NSTATES], &tr, &out);
+            sink += out.u_nm[0];
+        }
+        t_law[r] = (now_ns() - t0) / iters;
+        t0 = now_ns();
+        for (int i = 0; i < iters; i++) {
             ctl_out_t out;
             (void)ctl_hzd(g, &MODEL_FX_PARAMS_DEFAULT, &gains, qf[i % NSTATES], dqf[i % NSTATES], &out);
             sink += out.u_nm[0];
@@ -175,7 +190,8 @@ int main(int argc, char **argv)
     (void)dsink;
     printf("controller step time on this host (median of %d runs x %d steps)\n", runs, iters);
     printf("  fw_step  (fixed point, whole firmware step) %8.1f ns\n", median(t_fw, runs));
-    printf("  ctl_hzd  (fixed point, control law only)    %8.1f ns\n", median(t_ctl, runs));
+    printf("  law      (fixed point, trig + HZD law only) %8.1f ns\n", median(t_law, runs));
+    printf("  ctl_hzd  (stateless: + ctl_prepare per call)%8.1f ns\n", median(t_ctl, runs));
     printf("  ref_ctl  (double reference, HZD + PD)       %8.1f ns\n", median(t_ref, runs));
     return 0;
 }

@@ -168,6 +168,23 @@ static void test_fw_set_model_params(void **st)
     assert_int_equal(fw_set_model_params(&fw, &m98), FW_OK);
     double want = (double)MODEL_FX_PARAMS_DEFAULT.g1c * 9.8 / 9.81;
     assert_true(fabs((double)fw.model.g1c - want) <= 1.0);
+    /* the law fw_step runs (ctl_law_fast on fw.prep) now uses g = 9.8: its torques equal the
+     * stateless law's with m98 bit for bit, and differ from those with the default model
+     * (gravity feed-forward changes by ~0.1 %, far above the LSB) */
+    {
+        const q2_29_t q[3] = {(q2_29_t)lrint(ldexp(0.1, 29)), (q2_29_t)lrint(ldexp(-0.1, 29)),
+                              (q2_29_t)lrint(ldexp(0.3, 29))};
+        const q5_26_t dq[3] = {(q5_26_t)lrint(ldexp(1.2, 26)), (q5_26_t)lrint(ldexp(-1.5, 26)),
+                               (q5_26_t)lrint(ldexp(0.2, 26))};
+        ctl_trig_t t;
+        ctl_trig(q, &t);
+        ctl_out_t fast, ref98, ref981;
+        assert_int_equal(ctl_law_fast(&fw.prep, true, ctl_phase(&fw.gait, q[0]), q, dq, &t, &fast), CTL_OK);
+        assert_int_equal(ctl_hzd(&fw.gait, &m98, &fw.gains, q, dq, &ref98), CTL_OK);
+        assert_int_equal(ctl_hzd(&fw.gait, &MODEL_FX_PARAMS_DEFAULT, &fw.gains, q, dq, &ref981), CTL_OK);
+        for (int k = 0; k < 2; k++) assert_int_equal(fast.u_nm[k], ref98.u_nm[k]);
+        assert_true(fast.u_nm[0] != ref981.u_nm[0] || fast.u_nm[1] != ref981.u_nm[1]);
+    }
     model_fx_params_t bad[4] = {m98, m98, m98, m98};
     bad[0].d22 = -bad[0].d22;
     bad[1].inv_d22 += bad[1].inv_d22 / 100; /* 1 % off 1 / d22 */

@@ -15,8 +15,12 @@ esac
 tmp=$(mktemp); trap 'rm -f "$tmp"' EXIT
 # frames from the compiler: "file:line:col:name<TAB>bytes<TAB>static|dynamic|dynamic,bounded"
 find "$sudir" -name '*.su' -exec cat {} + 2>/dev/null | awk -F'\t' '{ n = split($1, a, ":"); print "SU", a[n], $2, $3 }' >"$tmp"
+# function headers first ("HDR addr name"): a branch target is named by its address, because
+# objdump may label an address with an absolute symbol that equals it (STACK_SIZE = 0x800)
+$objdump -d --no-show-raw-insn "$elf" | sed -n 's/^\([0-9a-f][0-9a-f]*\) <\([^>]*\)>:$/HDR \1 \2/p' >>"$tmp"
 $objdump -d --no-show-raw-insn "$elf" >>"$tmp"
 awk -v root="$root" -v arch="$arch" '
+$1 == "HDR" { a = $2; sub(/^0+/, "", a); byaddr[a] = $3; next }
 $1 == "SU" { f = $2; if (!(f in su) || $3 + 0 > su[f]) su[f] = $3 + 0; if ($4 ~ /dynamic/ && $4 !~ /bounded/) dyn[f] = 1; next }
 /^[0-9a-f]+ <[^>]+>:$/ { fn = $2; gsub(/[<>:]/, "", fn); est[fn] = 0; next }
 function add_edge(t, k,    key) {
@@ -24,7 +28,13 @@ function add_edge(t, k,    key) {
     key = fn SUBSEP t
     if (!(key in edge)) { edge[key] = 1; kind[key] = k; ncallee[fn]++; callee[fn, ncallee[fn]] = t }
 }
-function target(    t) { t = $0; sub(/.*</, "", t); sub(/>$/, "", t); return t }
+# the function a direct branch goes to: the header at the target address (the number
+# before "<...>"), else the label objdump printed
+function target(    t, a) {
+    t = $0; sub(/.*</, "", t); sub(/>$/, "", t)
+    a = $0; sub(/[ \t]*<[^<]*>$/, "", a); sub(/.*[ \t,]/, "", a); sub(/^0x/, "", a); sub(/^0+/, "", a)
+    return (a in byaddr) ? byaddr[a] : t
+}
 # RISC-V (objdump prints addi as add, c.* as their full forms, jal ra,X as jal X):
 #   frame: add sp,sp,-N;  call: jal X, or auipc + jalr N(reg) # X;  tail: j X, a branch to
 #   another function, or auipc + jr N(reg) # X;  indirect: jalr reg, jr reg (but jr ra = ret)
@@ -48,7 +58,7 @@ fn != "" && NF >= 2 {
     if (op ~ /^sub/ && $0 ~ /sp, (sp, )?#/) { m = $0; sub(/.*#/, "", m); est[fn] += m + 0 }
     if (op ~ /^blx/ && $3 ~ /^r[0-9]/) indirect[fn] = 1
     if ((op ~ /^bl/ || op ~ /^b(\.w|eq|ne|cs|cc|mi|pl|hi|ls|ge|lt|gt|le)?(\.w)?$/) && $0 ~ /<[^>+]+>$/) {
-        t = $0; sub(/.*</, "", t); sub(/>$/, "", t)
+        t = target()
         if (t != fn) { key = fn SUBSEP t; if (!(key in edge)) { edge[key] = 1; kind[key] = (op ~ /^bl/) ? "call" : "tail"; ncallee[fn]++; callee[fn, ncallee[fn]] = t } }
     }
 }
