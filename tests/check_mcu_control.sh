@@ -1,5 +1,5 @@
 #!/bin/sh
-# check_mcu_control.sh - the control image (fw_run on SysTick at 1 kHz) on both emulated cores: a bounded run with the stub sensors, every tick served, no fault
+# check_mcu_control.sh - the control image (fw_run on SysTick at 1 kHz) on both emulated cores: a bounded run with the fixed standing-pose sensors (board_*.c), every tick served, no fault
 set -u
 BUILD=${BUILD:-build}
 command -v qemu-system-arm >/dev/null || { echo "qemu-system-arm not installed"; exit 77; }

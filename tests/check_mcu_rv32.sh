@@ -54,7 +54,7 @@ if [ -f "$M/pil_fw.elf" ]; then
 fi
 [ $ran -eq 1 ] || { echo "FAIL: no rv32 PIL image built"; fail=1; }
 
-# 3. the control image: fw_run on the CLINT tick at 1 kHz, stub sensors, 200 ticks (as check_mcu_control.sh)
+# 3. the control image: fw_run on the CLINT tick at 1 kHz, fixed standing-pose sensors, 200 ticks (as check_mcu_control.sh)
 if [ -f "$M/control.elf" ]; then
     out=$(run "$M/control.elf" -icount shift=5,sleep=off); rc=$?
     echo "rv32 control: $out (exit $rc)"
