@@ -118,6 +118,50 @@ static void latch_fault(fw_t *fw, uint32_t code, uint64_t now_us)
     fw->tel.u_nm[1] = 0;
 }
 
+/* fw_est_t and fw_telemetry_t, ctl_out_t and fw_telemetry_t: the same order (copy_estimate) */
+#define SAME_OFFSET(ta, fa, a0, tb, fb, b0) \
+    _Static_assert(offsetof(ta, fa) - offsetof(ta, a0) == offsetof(tb, fb) - offsetof(tb, b0), #fa " / " #fb)
+SAME_OFFSET(fw_est_t, q_rad, stance_leg, fw_telemetry_t, q_rad, stance_leg);
+SAME_OFFSET(fw_est_t, dq_rad_s, stance_leg, fw_telemetry_t, dq_rad_s, stance_leg);
+SAME_OFFSET(fw_est_t, s, stance_leg, fw_telemetry_t, s, stance_leg);
+SAME_OFFSET(fw_est_t, swaps, stance_leg, fw_telemetry_t, stance_swaps, stance_leg);
+SAME_OFFSET(ctl_out_t, dy_rad_s, y_rad, fw_telemetry_t, dy_rad_s, y_rad);
+#define EST_BLOCK (offsetof(fw_est_t, swaps) + sizeof(uint32_t) - offsetof(fw_est_t, stance_leg))
+#define OUT_BLOCK (offsetof(ctl_out_t, dy_rad_s) + 2 * sizeof(q5_26_t) - offsetof(ctl_out_t, y_rad))
+
+/* The estimate and the outputs into the telemetry. On Thumb-2 (M3, M4F) as blocks of four
+ * words, one LDM and one STM each (2 instructions instead of 4 loads and 4 stores at
+ * fw-relative offsets; GCC does not form them itself): the fields are declared in the same
+ * order in fw_est_t / fw_telemetry_t and ctl_out_t (asserted above), and the asm's memory
+ * operands tell the compiler exactly what is read and written. Elsewhere (host, RV32) field
+ * by field; the same values. */
+#if defined(__GNUC__) && defined(__thumb2__)
+typedef struct {
+    int32_t w[4];
+} words4_t;
+static inline void copy4(int32_t *d, const int32_t *s)
+{
+    __asm__("ldmia %[s], {r0, r1, r2, r3}\n\tstmia %[d], {r0, r1, r2, r3}"
+            : "=m"(*(words4_t *)d)
+            : [d] "r"(d), [s] "r"(s), "m"(*(const words4_t *)s)
+            : "r0", "r1", "r2", "r3");
+}
+
+static void copy_estimate(fw_t *fw)
+{
+    _Static_assert(EST_BLOCK == 9u * sizeof(int32_t), "estimate block: 4 + 4 + 1 words");
+    copy4(&fw->tel.stance_leg, &fw->est.stance_leg);   /* stance_leg, theta1..3 */
+    copy4(&fw->tel.dq_rad_s[0], &fw->est.dq_rad_s[0]); /* dtheta1..3, s */
+    fw->tel.stance_swaps = fw->est.swaps;
+}
+
+static void copy_outputs(fw_t *fw, const ctl_out_t *out)
+{
+    _Static_assert(OUT_BLOCK == 4u * sizeof(int32_t), "output block");
+    copy4(fw->tel.y_rad, out->y_rad); /* y_rad, dy_rad_s */
+    fw->tel.det_lglfh = out->det_lglfh;
+}
+#else
 static void copy_estimate(fw_t *fw)
 {
     fw->tel.stance_leg = fw->est.stance_leg;
@@ -128,6 +172,16 @@ static void copy_estimate(fw_t *fw)
     }
     fw->tel.stance_swaps = fw->est.swaps;
 }
+
+static void copy_outputs(fw_t *fw, const ctl_out_t *out)
+{
+    for (int k = 0; k < 2; k++) {
+        fw->tel.y_rad[k] = out->y_rad[k];
+        fw->tel.dy_rad_s[k] = out->dy_rad_s[k];
+    }
+    fw->tel.det_lglfh = out->det_lglfh;
+}
+#endif
 
 /* WALK: estimate, fall check, control law, saturation. Returns a fault code. */
 static uint32_t walk_step(fw_t *fw, const hal_sensors_t *sn, q9_22_t torque_nm[HAL_NLEGS])
@@ -141,11 +195,7 @@ static uint32_t walk_step(fw_t *fw, const hal_sensors_t *sn, q9_22_t torque_nm[H
     ctl_out_t out;
     ctl_err_t e = ctl_law_fast(&fw->prep, fw->cfg.controller != FW_CTL_CTC, fw->est.s, fw->est.q_rad, fw->est.dq_rad_s,
                                &trig, &out);
-    for (int k = 0; k < 2; k++) {
-        fw->tel.y_rad[k] = out.y_rad[k];
-        fw->tel.dy_rad_s[k] = out.dy_rad_s[k];
-    }
-    fw->tel.det_lglfh = out.det_lglfh;
+    copy_outputs(fw, &out);
     if (e == CTL_ESINGULAR) return FW_FAULT_SINGULAR;
     if (e != CTL_OK) return FW_FAULT_NUMERIC;
     bool sat = ctl_saturate(out.u_nm, fw->cfg.u_max_nm);

@@ -69,12 +69,15 @@ typedef struct {
     uint32_t fault_code;       /* FW_FAULT_*; the latched cause (NONE unless FAULT) */
     uint64_t fault_time_us;    /* now_us of the tick that latched it */
     uint32_t last_fault_code;  /* the most recent cause, kept across FW_CMD_REENABLE */
+    /* stance_leg .. stance_swaps: the estimate, in fw_est_t's order (copied as one block);
+     * y_rad, dy_rad_s in ctl_out_t's order (likewise) */
     int32_t stance_leg;        /* HAL_LEG_A or HAL_LEG_B */
-    q1_30_t s;                 /* phase, [0, 1] */
-    q2_29_t y_rad[2];          /* outputs (torso, swing) */
-    q5_26_t dy_rad_s[2];
     q2_29_t q_rad[3];          /* estimated (theta1, theta2, theta3) */
     q5_26_t dq_rad_s[3];
+    q1_30_t s;                 /* phase, [0, 1] */
+    uint32_t stance_swaps;
+    q2_29_t y_rad[2];          /* outputs (torso, swing) */
+    q5_26_t dy_rad_s[2];
     q9_22_t u_nm[2];           /* (u1 stance hip, u2 swing hip) after saturation */
     q5_26_t det_lglfh;         /* det Lg Lf h of the last controlled tick */
     uint32_t ticks;            /* fw_step calls */
@@ -82,7 +85,6 @@ typedef struct {
     uint32_t overruns;         /* ticks whose compute time exceeded tick_us */
     uint32_t max_compute_us;   /* longest fw_tick compute time */
     uint32_t last_compute_us;
-    uint32_t stance_swaps;
     uint32_t hal_errors;       /* failed hal_* calls in fw_tick */
 } fw_telemetry_t;
 
