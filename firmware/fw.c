@@ -203,8 +203,9 @@ static uint32_t walk_step(fw_t *fw, const hal_sensors_t *sn, q9_22_t torque_nm[H
     fw->tel.u_nm[1] = out.u_nm[1];
     f = fw_sup_check_torque(fw, sat);
     if (f != FW_FAULT_NONE) return f;
-    torque_nm[fw->est.stance_leg] = out.u_nm[0]; /* tau_st = u1 */
-    torque_nm[1 - fw->est.stance_leg] = out.u_nm[1]; /* tau_sw = u2 */
+    const int32_t st = fw->est.stance_leg; /* once: torque_nm may alias fw for the compiler */
+    torque_nm[st] = out.u_nm[0];           /* tau_st = u1 */
+    torque_nm[1 - st] = out.u_nm[1];       /* tau_sw = u2 */
     return FW_FAULT_NONE;
 }
 

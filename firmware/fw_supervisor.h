@@ -64,7 +64,17 @@ static inline uint32_t fw_sup_check_fall_cos(const fw_config_t *cfg, const q2_29
     if (cos_theta1 < cfg->hip_height_min_ratio) return FW_FAULT_FALL_HEIGHT;
     return FW_FAULT_NONE;
 }
-/* Count a (non-)saturated tick; FW_FAULT_TORQUE_LIMIT after too many in a row. */
-uint32_t fw_sup_check_torque(fw_t *fw, bool saturated);
+/* Count a (non-)saturated tick; FW_FAULT_TORQUE_LIMIT after too many in a row. Inline
+ * (every WALK tick). */
+static inline uint32_t fw_sup_check_torque(fw_t *fw, bool saturated)
+{
+    if (!saturated) {
+        fw->sat_run_ticks = 0;
+        return FW_FAULT_NONE;
+    }
+    if (fw->tel.saturated_ticks < UINT32_MAX) fw->tel.saturated_ticks++;
+    if (fw->sat_run_ticks < UINT32_MAX) fw->sat_run_ticks++;
+    return (fw->sat_run_ticks > fw->cfg.torque_limit_ticks) ? FW_FAULT_TORQUE_LIMIT : FW_FAULT_NONE;
+}
 
 #endif /* FW_SUPERVISOR_H */
