@@ -241,8 +241,10 @@ static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
         const int64_t ck = DOT7(p->w2_rad[k], p->off_q30[k][2]);
         out->y_rad[k] = sat((int64_t)q[qa] - bk, bad);
         out->h1_rad[k] = sat(hk, bad);
-        /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52, + dq_a 2^26 */
-        out->dy_rad_s[k] = sat(rs(mul(out->h1_rad[k], dq[0]) + mul(dq[qa], (int32_t)1 << 26), 26u), &quiet);
+        /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52 rounded to Q5.26 (|.| < 2^37), + dq_a;
+         * the same value as rounding (h dtheta1 + dq_a 2^26) / 2^26 (an exact multiple of
+         * 2^26 adds after the rounding), without the second product */
+        out->dy_rad_s[k] = sat(mr(out->h1_rad[k], dq[0], 26u) + dq[qa], &quiet);
         const int32_t c2 = sat(ck, bad); /* Q9.22 */
         curv[k] = sat(mr(c2, dq0sq, 22u), &quiet); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
     }
@@ -328,6 +330,11 @@ static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_
     return sub_sat(out->v_rad_s2[k], out->lf2h_rad_s2[k], clipped);
 }
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__riscv)
+/* RV32 (GCC): the first scheduling pass with register-pressure awareness saves ~30
+ * instructions a tick (spills); the Cortex-M code is the same with or without it */
+__attribute__((optimize("schedule-insns", "sched-pressure")))
+#endif
 ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3],
                        const ctl_trig_t *t, ctl_out_t *out)
 {
