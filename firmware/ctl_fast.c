@@ -330,14 +330,8 @@ static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_
     return sub_sat(out->v_rad_s2[k], out->lf2h_rad_s2[k], clipped);
 }
 
-/* GCC only, code generation (the same arithmetic): register renaming after allocation
- * removes ~35 register moves a tick on the Cortex-M4F (~24 on the M3); on RV32 also the
- * first scheduling pass with register-pressure awareness (~50 fewer together). */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__riscv)
-__attribute__((optimize("schedule-insns", "sched-pressure", "rename-registers")))
-#elif defined(__GNUC__) && !defined(__clang__) && defined(__arm__)
-__attribute__((optimize("rename-registers")))
-#endif
+/* built for the MCUs with -frename-registers (RV32: + -fschedule-insns -fsched-pressure),
+ * linker/mcu.mk: the same arithmetic, ~35 fewer register moves a tick on the M4F */
 ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3],
                        const ctl_trig_t *t, ctl_out_t *out)
 {

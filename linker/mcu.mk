@@ -53,6 +53,12 @@ MCU_HAL_SRCS_m3 := $(MCU_HAL_SRCS_ARM)
 MCU_HAL_SRCS_rv32 := hal/mcu/start_rv32.S hal/mcu/startup_rv32.c hal/mcu/tick_clint.c $(MCU_HAL_COMMON)
 MCU_CFLAGS := $(WARN) $(INC) -Ihal/mcu -Itests/mcu -O2 -g -ffreestanding -fno-common -ffunction-sections -fdata-sections \
               -fstack-usage -fno-tree-loop-distribute-patterns -nostdinc
+# code generation of the law (firmware/ctl_fast.c; the same arithmetic, the PIL checks it bit
+# for bit): GCC's register renaming after allocation (~35 fewer moves a tick on the M4F), on
+# RV32 also the first scheduling pass with register-pressure awareness (fewer spills). Per
+# object rather than __attribute__((optimize)), which GCC documents as for debugging only.
+$(foreach v,m4f m4f-hw m3,$(MCU_BUILD)/$(v)/obj/firmware/ctl_fast.o): MCU_OBJ_CFLAGS := -frename-registers
+$(MCU_BUILD)/rv32/obj/firmware/ctl_fast.o: MCU_OBJ_CFLAGS := -fschedule-insns -fsched-pressure -frename-registers
 MCU_LDFLAGS := -nostdlib -Wl,--gc-sections -Llinker -Wl,--fatal-warnings
 # the float/double twin (host_sim/ref_ctl.c) needs <math.h>'s prototypes; tests/mcu/twin_libm.c defines them
 MCU_TWIN_CFLAGS := $(MCU_CFLAGS) -Itests/mcu/include
@@ -92,7 +98,7 @@ mcu_objs = $(patsubst %.S,$(MCU_BUILD)/$(1)/obj/%.o,$(patsubst %.c,$(MCU_BUILD)/
 define MCU_VARIANT_RULES
 $(MCU_BUILD)/$(1)/obj/%.o: %.c
 	@mkdir -p $$(@D)
-	$(MCU_CC_$(1)) $(MCU_CFLAGS) $(MCU_INC_$(1)) $(MCU_CPU_$(1)) $(MCU_DEFS_$(1)) -MMD -MP -c $$< -o $$@
+	$(MCU_CC_$(1)) $(MCU_CFLAGS) $$(MCU_OBJ_CFLAGS) $(MCU_INC_$(1)) $(MCU_CPU_$(1)) $(MCU_DEFS_$(1)) -MMD -MP -c $$< -o $$@
 $(MCU_BUILD)/$(1)/obj/%.o: %.S
 	@mkdir -p $$(@D)
 	$(MCU_CC_$(1)) $(MCU_CPU_$(1)) $(MCU_DEFS_$(1)) -g -Wall -Werror -Wa,--fatal-warnings -MMD -MP -c $$< -o $$@
