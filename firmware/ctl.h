@@ -108,7 +108,6 @@ int32_t ctl_div_round_sat(int64_t num, int64_t den);
  * tick does no per-gait arithmetic: the Bezier weights already differenced and scaled by
  * s' (so the sums give b_k, h_k = -b_k' s' and -b_k'' s'^2 directly). */
 typedef struct {
-    int32_t degree;                                   /* M; 0 when the gait is invalid */
     /* all three the weights of the degree-6 basis B_{i,6} (M = 6 after elevation), each
      * set stored minus its offset c (the midrange of the set; sum_i B_i = 1, so the sum is
      * c + sum_i (w_i - c) B_i and the basis rounding errors scale only with |w_i - c|): */
@@ -116,6 +115,7 @@ typedef struct {
     q5_26_t w1_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* -M (alpha_{i+1} - alpha_i) s' - c, elevated 5 -> 6 */
     q9_22_t w2_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* -M (M-1) (2nd difference) s'^2 - c, elevated 4 -> 6 */
     int64_t off_q30[GAIT_NOUT][3];                    /* c 2^30 + 2^29 of w0, w1, w2 (|.| < 2^61) */
+    int32_t degree;                                   /* M; 0 when the gait is invalid */
     q2_29_t theta1_plus_rad;
     q5_26_t ds_dtheta1_per_rad;
     model_fx_params_t model;

@@ -2,6 +2,8 @@
 /* SPDX-License-Identifier: MIT */
 #include "ctl.h"
 
+#include <stddef.h>
+
 /*
  * The same law as ctl_hzd.c (docs/controller.md), arranged so that a tick costs a few
  * hundred instructions on a Cortex-M:
@@ -190,35 +192,107 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     p->bad = bad != 0;
 }
 
+/* round(a b / 2^32), half up, unsigned: the high word plus the low word's top bit (UMULL and
+ * one add; (p + 2^31) >> 32 = hi + carry of lo + 2^31) */
+static inline uint32_t umh(uint32_t a, uint32_t b)
+{
+    const uint64_t p = (uint64_t)a * b;
+    return (uint32_t)(p >> 32) + ((uint32_t)p >> 31);
+}
+
 /* Bernstein basis of degree 6 at s (Q1.30): B_i = C(6, i) s^i t^(6 - i), t = 1 - s, each
  * in [0, 1]; 13 products from s^2, t^2 and u = s t:
  *   B0 = t^4 t^2, B1 = 6 u t^4, B2 = 15 u^2 t^2, B3 = 20 u^2 u, B4 = 15 u^2 s^2,
  *   B5 = 6 u s^4, B6 = s^4 s^2  (t^4 = t^2 t^2, s^4 = s^2 s^2).
- * u <= 1/4 and u^2 <= 1/16 leave room for finer formats: u in Q.32 (< 2^30) and u^2 in
- * Q.34 (< 2^30), so that B1, B5 (Q.32 x Q1.30 = Q.62 -> Q1.30) are the rounded high word
- * of one SMLAL and B2, B3, B4 (Q.64 / Q.66 -> Q1.30) that high word shifted by 2 / 4.
- * Each product is rounded once (half up, 0.5 LSB of its format), the binomial factor
- * applied after the last rounding. Errors in LSB of Q1.30: s^2, t^2 0.5; s^4, t^4 1.5;
- * u 0.125; u^2 0.094; so |err B_i| <= 2.5, 6.0, 9.4, 10.6, 9.4, 6.0, 2.5 (sum 46.4 LSB =
- * 4.3e-8). Written as scalars so the values can stay in registers for the six dot
- * products. */
-#define BASES6(s)                                                                                \
-    const int32_t t_ = ONE30 - (s);                                                              \
-    const int32_t u_ = (int32_t)mr((s), t_, 28u);                           /* Q.32 */           \
-    const int32_t s2_ = (int32_t)mr((s), (s), 30u), t2_ = (int32_t)mr(t_, t_, 30u);              \
-    const int32_t s4_ = (int32_t)mr(s2_, s2_, 30u), t4_ = (int32_t)mr(t2_, t2_, 30u);            \
-    const int32_t u2_ = (int32_t)mr(u_, u_, 30u);                           /* Q.34 */           \
-    const int32_t B0 = (int32_t)mr(t4_, t2_, 30u), B6 = (int32_t)mr(s4_, s2_, 30u);              \
-    const int32_t B1 = 6 * (int32_t)mr(u_, t4_, 32u), B5 = 6 * (int32_t)mr(u_, s4_, 32u);        \
-    const int32_t B2 = 15 * (int32_t)mr(u2_, t2_, 34u), B4 = 15 * (int32_t)mr(u2_, s2_, 34u);    \
-    const int32_t B3 = 20 * (int32_t)mr(u2_, u_, 36u)
+ * Formats: s^2, t^2, s^4, t^4 in Q1.30; u <= 1/4 and u^2 <= 1/16 leave room for finer
+ * ones: u in Q.32 (< 2^30) and u^2 in Q.34 (< 2^30), so B1, B5 (Q.32 x Q1.30 = Q.62 -> Q1.30)
+ * round at 2^32 and B2, B3, B4 (Q.64 / Q.66 -> Q1.30) at 2^34 / 2^36. Each product is
+ * rounded once (half up, 0.5 LSB of its format), the binomial factor applied after the
+ * last rounding. Errors in LSB of Q1.30: s^2, t^2 0.5; s^4, t^4 1.5; u 0.125; u^2 0.094; so
+ * |err B_i| <= 2.5, 6.0, 9.4, 10.6, 9.4, 6.0, 2.5 (sum 46.4 LSB = 4.3e-8).
+ * Every product rounds at 2^32 (umh) or from its high word: a product rounded at 2^(32 - k)
+ * is the same value as one operand scaled by 2^k rounded at 2^32, and for 0 < s < 1 the
+ * scaled operands fit uint32: S = 4 s, T = 4 t = 2^32 - S (< 2^32), 4 s^2, 4 t^2 (s^2, t^2 <=
+ * 2^30 - 2), 2 u (u <= 2^30), 4 s^4, 4 t^4; round(p / 2^34) = (hi + 2) >> 2 and round(p /
+ * 2^36) = (hi + 8) >> 4 for p = hi 2^32 + lo. The ends s = 0, s = 1 (where 4 s or 4 t is
+ * 2^32) are the exact unit vectors those formulas give there; s is clamped to [0, 1]
+ * (ctl_phase, fw_est). */
+static inline void basis6(q1_30_t s, int32_t B[7])
+{
+    if (__builtin_expect(s <= 0 || s >= ONE30, 0)) {
+        for (int i = 0; i < 7; i++) B[i] = 0;
+        B[s <= 0 ? 0 : 6] = ONE30;
+        return;
+    }
+    uint32_t s1 = (uint32_t)s;
+    OPAQUE(s1); /* GCC 12 knows s > 0 here and widens S s1 as signed: umull + mla */
+    const uint32_t t1 = (uint32_t)ONE30 - s1, S = s1 << 2, T = 0u - S;
+    const uint32_t u = umh(S, T);                    /* Q.32 */
+    const uint32_t s2 = umh(S, s1), t2 = umh(T, t1); /* Q1.30 */
+    const uint32_t s4 = umh(s2 << 2, s2), t4 = umh(t2 << 2, t2);
+    const uint32_t u2 = umh(u << 1, u << 1);         /* Q.34 */
+    const uint64_t p2 = (uint64_t)u2 * t2, p3 = (uint64_t)u2 * u, p4 = (uint64_t)u2 * s2;
+    B[0] = (int32_t)umh(t4 << 2, t2);
+    B[1] = (int32_t)(6u * umh(u, t4));
+    B[2] = (int32_t)(15u * (((uint32_t)(p2 >> 32) + 2u) >> 2));
+    B[3] = (int32_t)(20u * (((uint32_t)(p3 >> 32) + 8u) >> 4));
+    B[4] = (int32_t)(15u * (((uint32_t)(p4 >> 32) + 2u) >> 2));
+    B[5] = (int32_t)(6u * umh(u, s4));
+    B[6] = (int32_t)umh(s4 << 2, s2);
+}
 
-/* (off + sum_i w[i] B_i) / 2^30, off = c 2^30 + 2^29 (the set's offset and the rounding
- * half: ctl_prepare), so c + sum_i w[i] B_i / 2^30 rounded half up; written out (GCC -O2
- * keeps a loop otherwise). |off| < 2^61, |w| < 2^31, sum B_i <= 2^30 + 2^7: |.| < 2^62 */
-#define DOT7(w, off)                                                                                 \
-    (((off) + mul((w)[0], B0) + mul((w)[1], B1) + mul((w)[2], B2) + mul((w)[3], B3) + mul((w)[4], B4) + \
-      mul((w)[5], B5) + mul((w)[6], B6)) >> 30)
+/* The six Bezier sums of a tick, raw: acc[m] = off + sum_i w[i] B_i for the weight sets in
+ * memory order m = (w0 k0, w0 k1, w1 k0, w1 k1, w2 k0, w2 k1), off = c 2^30 + 2^29 (the set's
+ * offset and the rounding half: ctl_prepare), so acc >> 30 = c + sum_i w[i] B_i / 2^30
+ * rounded half up. |off| < 2^61, |w| < 2^31, sum B_i <= 2^30 + 2^7: |acc| < 2^62. */
+#define DOT_OFF_BYTES 168 /* offsetof(ctl_prep_t, off_q30), w0_rad at 0: asserted below */
+_Static_assert(offsetof(ctl_prep_t, w0_rad) == 0 && offsetof(ctl_prep_t, off_q30) == DOT_OFF_BYTES, "dot kernel layout");
+_Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 56 &&
+                   offsetof(ctl_prep_t, w2_rad) - offsetof(ctl_prep_t, w0_rad) == 112,
+               "dot kernel layout");
+#if defined(__GNUC__) && defined(__thumb2__) && !defined(CTL_DOTS_C)
+#define CTL_DOTS_ASM 1
+/* Thumb-2 (M3, M4F): the seven basis values stay in r2-r8, the weights come three at a time
+ * (LDM), each accumulator starts from its offset (LDRD at a fixed distance from the advancing
+ * weight pointer) and leaves by STRD: 12 instructions a set. GCC keeps the basis in stack
+ * slots and reloads it per set. The same sums as the C below (PIL: bit for bit). */
+void ctl_dots6(const ctl_prep_t *p, const int32_t basis[7], int64_t acc[6]);
+#define DOT_SET(off)                                                                             \
+    "ldrd r12, lr, [r0, #" #off "]\n\t"                                                           \
+    "ldmia r0!, {r9, r10, r11}\n\t"                                                              \
+    "smlal r12, lr, r9, r2\n\tsmlal r12, lr, r10, r3\n\tsmlal r12, lr, r11, r4\n\t"              \
+    "ldmia r0!, {r9, r10, r11}\n\t"                                                              \
+    "smlal r12, lr, r9, r5\n\tsmlal r12, lr, r10, r6\n\tsmlal r12, lr, r11, r7\n\t"              \
+    "ldr r9, [r0], #4\n\t"                                                                       \
+    "smlal r12, lr, r9, r8\n\t"                                                                   \
+    "strd r12, lr, [r1], #8\n\t"
+/* r0 = p (w0_rad at 0): at set m, r0 = p + 28 m and its offset off_q30[m % 2][m / 2] lies
+ * 168 + 8 (3 (m % 2) + m / 2) - 28 m bytes on */
+__asm__(".section .text.ctl_dots6,\"ax\",%progbits\n\t"
+        ".syntax unified\n\t.thumb\n\t.align 2\n\t"
+        ".global ctl_dots6\n\t.type ctl_dots6, %function\n\t.thumb_func\n"
+        "ctl_dots6:\n\t"
+        "push {r4-r11, lr}\n\t"
+        "mov r12, r2\n\t"
+        "ldmia r1, {r2-r8}\n\t"
+        "mov r1, r12\n\t"
+        DOT_SET(168) DOT_SET(164) DOT_SET(120) DOT_SET(116) DOT_SET(72) DOT_SET(68)
+        "pop {r4-r11, pc}\n\t"
+        ".size ctl_dots6, .-ctl_dots6\n\t"
+        ".text");
+#else
+/* elsewhere (host, RV32) each sum is formed where it is used: ctl_dot(p, basis, k, j) for
+ * weight set j (0: w0, 1: w1, 2: w2) of output k; written out (GCC -O2 keeps a loop
+ * otherwise); RV32 keeps the basis in registers */
+#define CTL_DOT7(w, off)                                                                                     \
+    ((off) + mul((w)[0], basis[0]) + mul((w)[1], basis[1]) + mul((w)[2], basis[2]) + mul((w)[3], basis[3]) + \
+     mul((w)[4], basis[4]) + mul((w)[5], basis[5]) + mul((w)[6], basis[6]))
+static inline int64_t ctl_dot(const ctl_prep_t *p, const int32_t basis[7], int k, int j)
+{
+    const int32_t *w = (j == 0) ? p->w0_rad[k] : (j == 1) ? p->w1_rad[k] : p->w2_rad[k];
+    return CTL_DOT7(w, p->off_q30[k][j]);
+}
+#endif
 
 /* y, dy, h and the curvature term -b'' (s' dtheta1)^2 (Q8.23) of both outputs at the
  * phase s (the estimator's, fw_est: the same value as ctl_phase). b, h = -b' s' and
@@ -228,7 +302,15 @@ static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
                     q8_23_t curv[2], int *bad)
 {
     out->s = s;
-    BASES6(s);
+    int32_t basis[7];
+    basis6(s, basis);
+#ifdef CTL_DOTS_ASM
+    int64_t acc[6];
+    ctl_dots6(p, basis, acc);
+#define SUM(k, j) acc[2 * (j) + (k)]
+#else
+#define SUM(k, j) ctl_dot(p, basis, (k), (j))
+#endif
     /* theta1-dot^2, dy and the curvature term feed only the commands v and Lf^2 h: they
      * saturate quietly like those (a stale rate at an impact sends them past their
      * formats); the model intermediates below still flag a numeric fault. */
@@ -237,8 +319,7 @@ static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
 #pragma GCC unroll 2 /* straight-line (GCC and clang): measured 12 instructions fewer a tick on the M3 */
     for (int k = 0; k < 2; k++) {
         const int qa = (k == 0) ? 2 : 1; /* theta3 (torso), theta2 (swing) */
-        const int64_t bk = DOT7(p->w0_rad[k], p->off_q30[k][0]), hk = DOT7(p->w1_rad[k], p->off_q30[k][1]);
-        const int64_t ck = DOT7(p->w2_rad[k], p->off_q30[k][2]);
+        const int64_t bk = SUM(k, 0) >> 30, hk = SUM(k, 1) >> 30, ck = SUM(k, 2) >> 30;
         out->y_rad[k] = sat((int64_t)q[qa] - bk, bad);
         out->h1_rad[k] = sat(hk, bad);
         /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52 rounded to Q5.26 (|.| < 2^37), + dq_a;
@@ -248,6 +329,7 @@ static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
         const int32_t c2 = sat(ck, bad); /* Q9.22 */
         curv[k] = sat(mr(c2, dq0sq, 22u), &quiet); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
     }
+#undef SUM
 }
 
 /* bias = C dq (eq 4, when coriolis) + G (eq 5), Q9.22 N m; each term rounded to Q9.22 and

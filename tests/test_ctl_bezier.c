@@ -248,8 +248,11 @@ static void test_fast_law_bezier_matches_bernstein_reference(void **state)
         ctl_prep_t prep;
         ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
         assert_false(prep.bad);
-        const q1_30_t s_fx = (trial % 50 == 0) ? (trial % 100 == 0 ? 0 : FX_ONE_Q1_30)
-                                               : (q1_30_t)lround(urand(0.0, 1.0) * 1073741824.0);
+        /* the ends, one LSB inside them (where the law's scaled operands 4 s, 4 t are
+         * largest) and random phases */
+        const q1_30_t s_fx = (trial % 50 == 0)    ? (trial % 100 == 0 ? 0 : FX_ONE_Q1_30)
+                             : (trial % 50 == 25) ? (trial % 100 == 25 ? 1 : FX_ONE_Q1_30 - 1)
+                                                  : (q1_30_t)lround(urand(0.0, 1.0) * 1073741824.0);
         const double s = s_fx / 1073741824.0;
         const q2_29_t q[3] = {0, 0, 0};
         const q5_26_t dq0[3] = {0, 0, 0}, dq1[3] = {FX_Q5_26(1.0), 0, 0};
