@@ -24,7 +24,10 @@ MCU_CPU_m4f    := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 MCU_CPU_m4f-hw := $(MCU_CPU_m4f)
 MCU_CPU_m3     := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
 # -misa-spec=2.2 implies Zicsr (csrr/csrw) and keeps the rv32imac/ilp32 libgcc multilib
-MCU_CPU_rv32   := -march=rv32imac -mabi=ilp32 -misa-spec=2.2 -mcmodel=medany
+# -fno-jump-tables: a switch compiles to compares, not to a table and `jr reg`, which
+# tests/mcu/stack_depth.sh cannot tell from a call through a pointer (Thumb-2's TBB/TBH
+# tables stay inside the function and need no flag)
+MCU_CPU_rv32   := -march=rv32imac -mabi=ilp32 -misa-spec=2.2 -mcmodel=medany -fno-jump-tables
 MCU_DEFS_m4f    := -DMCU_BOARD_STM32F405 -DMCU_EMULATED -DMCU_SEMIHOST
 MCU_DEFS_m4f-hw := -DMCU_BOARD_STM32F405
 MCU_DEFS_m3     := -DMCU_BOARD_MPS2 -DMCU_EMULATED -DMCU_SEMIHOST

@@ -56,7 +56,9 @@ fn != "" && NF >= 2 {
         for (i = 1; i <= k; i++) { if (regs[i] ~ /-/) { split(regs[i], ab, "-"); gsub(/[^0-9]/, "", ab[1]); gsub(/[^0-9]/, "", ab[2]); w += ab[2] - ab[1] + 1 } else w++ }
         est[fn] += (op ~ /^vpush/ && r ~ /d/) ? 8 * w : 4 * w }
     if (op ~ /^sub/ && $0 ~ /sp, (sp, )?#/) { m = $0; sub(/.*#/, "", m); est[fn] += m + 0 }
-    if (op ~ /^blx/ && $3 ~ /^r[0-9]/) indirect[fn] = 1
+    if (op ~ /^blx/ && $3 ~ /^(r[0-9]|ip|lr)/) indirect[fn] = 1
+    # an indirect tail call (bx to a register other than lr; bx lr is a return)
+    if (op ~ /^bx/ && $3 !~ /^lr/) indirect[fn] = 1
     if ((op ~ /^bl/ || op ~ /^b(\.w|eq|ne|cs|cc|mi|pl|hi|ls|ge|lt|gt|le)?(\.w)?$/) && $0 ~ /<[^>+]+>$/) {
         t = target()
         if (t != fn) { key = fn SUBSEP t; if (!(key in edge)) { edge[key] = 1; kind[key] = (op ~ /^bl/) ? "call" : "tail"; ncallee[fn]++; callee[fn, ncallee[fn]] = t } }
@@ -66,7 +68,7 @@ function frame(f) { return (f in su) ? su[f] : est[f] }
 function depth(f,    i, t, d, best, bp) {
     if (f in memo) return memo[f]
     if (f in onpath) { print "stack_depth: recursion through " f > "/dev/stderr"; bad = 1; return 0 }
-    if (f in indirect) { print "stack_depth: indirect call or jump in " f > "/dev/stderr"; bad = 1 }
+    if (f in indirect) { print "stack_depth: indirect call or jump in " f " (a call through a pointer; on RISC-V also a switch jump table, which the MCU builds rule out with -fno-jump-tables)" > "/dev/stderr"; bad = 1 }
     if (f in dyn) { print "stack_depth: dynamic stack frame in " f > "/dev/stderr"; bad = 1 }
     if (!(f in su) && !(f in est)) { print "stack_depth: no frame size for " f > "/dev/stderr"; bad = 1 }
     onpath[f] = 1; best = frame(f); bp = f

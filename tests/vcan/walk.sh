@@ -20,7 +20,7 @@ D=$T; [ -d /dev/shm ] && [ -w /dev/shm ] && D=$(mktemp -d /dev/shm/biped-walk.XX
 # here consumes) until the capture shows one, so no frame of the run is missed
 dump_start() {
     dump_file="$D/$1.log"
-    stdbuf -oL candump -L -r 33554432 vcan0 >"$dump_file" 2>"$T/$1.cderr" & dump_pid=$!
+    stdbuf -oL candump -L -d -r 33554432 vcan0 >"$dump_file" 2>"$T/$1.cderr" & dump_pid=$!
     n=0
     until grep -q " 7FF#" "$dump_file" 2>/dev/null || [ $n -ge 100 ]; do cansend vcan0 7FF#00; sleep 0.1; n=$((n + 1)); done
 }
@@ -37,12 +37,21 @@ stop_fw() { kill -TERM $fp 2>/dev/null; wait $fp; }
 # first tick whose --print line has field $1 = $2
 first() { awk -v k="$1" -v v="$2" '{for (i = 1; i < NF; i++) if ($i == k && $(i+1) == v) {print $2; f=1; exit}} END {if (!f) print -99999}' "$3"; }
 
-# (a) + (b): 20 steps, table identical to the in-process run; the capture.
-dump_start walk
-drives walk --steps 20
-fwcan fw_walk --print
-wait $dp; stop_fw
-dump_stop
+# frames candump -d reported dropped from its socket in capture $1 (0: the capture is complete)
+drops() { sed -n 's/^DROPCOUNT: dropped \([0-9]*\).*/\1/p' "$1" | awk '{ s += $1 } END { print s + 0 }'; }
+# (a) + (b): 20 steps, table identical to the in-process run; the capture. A capture that lost
+# frames (candump's socket overran: seen once on a heavily loaded host) cannot show the bus's
+# order, so that run is repeated once, saying so; the checks below then use the new capture.
+walk_run() {
+    dump_start walk
+    drives walk --steps 20
+    fwcan fw_walk --print
+    wait $dp; stop_fw
+    dump_stop
+}
+walk_run
+lost=$(drops "$D/walk.log")
+if [ "$lost" != 0 ]; then echo "     walk: candump dropped $lost frames of the capture; running the walk once more"; walk_run; fi
 $B/biped-drives --in-process --steps 20 >"$T/mem.tab" 2>"$T/mem.err"
 L=$D/walk.log
 check "walk: 20 steps over vcan" 'grep -q "^end: walked 20 steps" $T/walk.tab'
@@ -63,6 +72,7 @@ seq=$(cut -d" " -f3 $L | cut -c1-6 | awk '
              c1 = c2 = r1 = r2 = n1 = n2 = n1c = n2c = 0}
     END {print ok + 0, bad + 0}')
 echo "     walk: $ticks plant ticks; ticks in the expected order, others: $seq"
+check "walk: the capture is complete (candump -d reports no dropped frame)" '[ "$(drops $L)" = 0 ]'
 check "walk: every tick is command A, reply A, command B, reply B, IMU ($ticks ticks)" '[ "$seq" = "$ticks 0" ]'
 check "walk: frame counts: $ticks IMU, 2 x $ticks replies" '[ $(cnt " 080#" $L) = $ticks ] && [ $(cnt " 000#" $L) = $((2 * ticks)) ]'
 # Decode the torque commands back: the command of host loop k follows the (k+1)-th IMU
