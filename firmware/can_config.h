@@ -35,6 +35,12 @@
 #define CAN_CFG_ID_DRIVE_A 0x001u  /* left hip, HAL_LEG_A */
 #define CAN_CFG_ID_DRIVE_B 0x002u  /* right hip, HAL_LEG_B */
 #define CAN_CFG_ID_IMU 0x080u      /* torso IMU, firmware/can_imu.h (outside the drive range) */
+/* Operator commands to the MCU image (hal/mcu/link_can.c): DLC 2, data {code, code ^ 0xFF}, code
+ * CAN_CFG_OP_WALK / _STOP / _REENABLE (FW_CMD_* + 1: an all-zero frame means nothing). */
+#define CAN_CFG_ID_OPERATOR 0x100u
+#define CAN_CFG_OP_WALK 1u
+#define CAN_CFG_OP_STOP 2u
+#define CAN_CFG_OP_REENABLE 3u
 #define CAN_CFG_NDRIVES 2
 
 /* Control period and the fault policy's limits (firmware/can_policy.h). */
@@ -52,6 +58,9 @@
 #endif
 #if CAN_CFG_ID_IMU <= 0x7F || CAN_CFG_ID_IMU > 0x7FF
 #error "the IMU ID must be an 11-bit ID outside the drive range"
+#endif
+#if CAN_CFG_ID_OPERATOR <= 0x7F || CAN_CFG_ID_OPERATOR > 0x7FF || CAN_CFG_ID_OPERATOR == CAN_CFG_ID_IMU
+#error "the operator ID must be an 11-bit ID outside the drive range, not the IMU's"
 #endif
 #if CAN_CFG_SAFE_AFTER_US >= CAN_CFG_DRIVE_TIMEOUT_US
 #error "the host must give up before the drives time out (the drive timeout is the backstop)"

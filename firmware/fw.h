@@ -162,9 +162,13 @@ const char *fw_strerror(fw_err_t e);
  */
 fw_err_t fw_tick(fw_t *fw);
 
-/* Loop: hal_wait_next_tick then fw_tick, forever. Returns FW_OK on HAL_ERR_STOP,
- * FW_EHAL on another wait error. HAL_ERR_TIMEOUT is a missed deadline (a fault), and
- * the loop carries on. hal_init() is the caller's. */
+/* One pass of the loop: hal_wait_next_tick, then fw_tick unless the wait said stop or
+ * failed. HAL_ERR_TIMEOUT is a missed deadline (noted, a fault) and the tick still runs; on
+ * another wait error the drives are turned off. Returns the wait's result. */
+hal_err_t fw_loop_once(fw_t *fw);
+
+/* Loop: fw_loop_once, forever. Returns FW_OK on HAL_ERR_STOP, FW_EHAL on another wait
+ * error; the drives are off when it returns. hal_init() is the caller's. */
 fw_err_t fw_run(fw_t *fw);
 
 #endif /* FW_H */

@@ -32,19 +32,27 @@ fw_err_t fw_tick(fw_t *fw)
     return rc;
 }
 
+hal_err_t fw_loop_once(fw_t *fw)
+{
+    const hal_err_t e = hal_wait_next_tick();
+    if (e == HAL_ERR_STOP) return e;
+    if (e == HAL_ERR_TIMEOUT) {
+        fw_notify_missed_tick(fw);
+    } else if (e != HAL_OK) {
+        (void)hal_drives_enable(false);
+        fw->drives_on = false;
+        return e;
+    }
+    (void)fw_tick(fw);
+    return e;
+}
+
 fw_err_t fw_run(fw_t *fw)
 {
     for (;;) { /* the control loop: ends only when the backend says stop */
-        hal_err_t e = hal_wait_next_tick();
+        const hal_err_t e = fw_loop_once(fw);
         if (e == HAL_ERR_STOP) break;
-        if (e == HAL_ERR_TIMEOUT) {
-            fw_notify_missed_tick(fw);
-        } else if (e != HAL_OK) {
-            (void)hal_drives_enable(false);
-            fw->drives_on = false;
-            return FW_EHAL;
-        }
-        (void)fw_tick(fw);
+        if (e != HAL_OK && e != HAL_ERR_TIMEOUT) return FW_EHAL;
     }
     (void)hal_drives_enable(false);
     fw->drives_on = false;

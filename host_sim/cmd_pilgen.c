@@ -9,6 +9,7 @@
 
 #include "model_fx.h"
 #include "pil_fw.h"
+#include "pil_link.h"
 #include "../tests/mcu/pil_vectors.h"
 
 /*
@@ -27,15 +28,20 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: biped-pilgen qddot [-n N] [--seed S] [--corrupt K] -o FILE.c\n"
                "       biped-pilgen fw [-n TICKS] [--corrupt K] -o FILE.c\n"
+               "       biped-pilgen link [-n TICKS] [--corrupt K] -o FILE.c\n"
                "  qddot      vectors for model_fx_qddot: random states and torques in the gait's range,\n"
                "             plus edge cases (zero, rate and torque extremes, angles at +-pi)\n"
                "  fw         a walk in the host simulator (hal/sim, contact mode) with the firmware in the\n"
                "             loop (GAIT_DEFAULT, FW_CMD_WALK at the first IDLE tick): per tick the sensors\n"
                "             and now_us fw_step read and the torques the host build produced, then the\n"
                "             final telemetry; the run stops early if the simulator ends it\n"
-               "  -n N       qddot: random vectors (1..%u, default %u); fw: ticks (1..%u, default %u)\n"
+               "  link       a walk over hal/sim's in-process CAN wire (as biped-sim --wire can): every\n"
+               "             frame the host side sent and received, per tick, and the final telemetry\n"
+               "             and policy counters, for the MCU drive link's PIL (tests/mcu/pil_link.c)\n"
+               "  -n N       qddot: random vectors (1..%u, default %u); fw, link: ticks (1..%u, default %u)\n"
                "  --seed S   PRNG seed (default 1)\n"
-               "  --corrupt K  flip one bit of vector (tick) K's expected output (negative test)\n"
+               "  --corrupt K  flip one bit of vector (tick) K's expected output, link: of the K-th\n"
+               "             frame sent (negative tests)\n"
                "  -o FILE    output C file ('-' for stdout)\n",
             PILGEN_MAX_N, PILGEN_DEFAULT_N, PIL_FW_MAX_TICKS, PIL_FW_DEFAULT_TICKS);
 }
@@ -169,13 +175,14 @@ int main(int argc, char **argv)
         usage(stderr);
         return 2;
     }
-    const int fw = strcmp(mode, "fw") == 0;
+    const int link = strcmp(mode, "link") == 0;
+    const int fw = strcmp(mode, "fw") == 0 || link;
     if (!fw && strcmp(mode, "qddot") != 0) {
-        fprintf(stderr, "biped-pilgen: unknown mode '%s' (qddot or fw)\n", mode);
+        fprintf(stderr, "biped-pilgen: unknown mode '%s' (qddot, fw or link)\n", mode);
         return 2;
     }
     if (n == 0u)
-        n = fw ? PIL_FW_DEFAULT_TICKS : PILGEN_DEFAULT_N;
+        n = link ? PIL_LINK_DEFAULT_TICKS : fw ? PIL_FW_DEFAULT_TICKS : PILGEN_DEFAULT_N;
     if (!fw && n > PILGEN_MAX_N) {
         fprintf(stderr, "biped-pilgen: qddot: -n %" PRIu32 " is more than %u\n", n, PILGEN_MAX_N);
         return 2;
@@ -193,7 +200,7 @@ int main(int argc, char **argv)
     fo.ticks = n;
     fo.corrupt = corrupt;
     hal_sim_config_default(&fo.sim); /* contact mode, the book gait's post-impact state, leg A */
-    int rc = fw ? pil_fw_write(f, &fo) : write_qddot(f, n, seed, corrupt);
+    int rc = link ? pil_link_write(f, n, corrupt) : fw ? pil_fw_write(f, &fo) : write_qddot(f, n, seed, corrupt);
     if (f != stdout && fclose(f) != 0) {
         fprintf(stderr, "biped-pilgen: writing '%s' failed: %s\n", out, strerror(errno));
         rc = 1;

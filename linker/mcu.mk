@@ -62,6 +62,9 @@ MCU_CFLAGS := $(WARN) $(INC) -Ihal/mcu -Itests/mcu -O2 -g -ffreestanding -fno-co
 # object rather than __attribute__((optimize)), which GCC documents as for debugging only.
 $(foreach v,m4f m4f-hw m3,$(MCU_BUILD)/$(v)/obj/firmware/ctl_fast.o): MCU_OBJ_CFLAGS := -frename-registers
 $(MCU_BUILD)/rv32/obj/firmware/ctl_fast.o: MCU_OBJ_CFLAGS := -fschedule-insns -fsched-pressure -frename-registers
+# the drive link's protocol and policy (firmware/can_*.c) run once a tick outside fw_step: built
+# for size (-Os: 800 B less flash in the chip's control image, which holds the 16 KiB goal)
+$(foreach v,$(MCU_VARIANTS),$(foreach f,can_policy can_proto can_imu,$(MCU_BUILD)/$(v)/obj/firmware/$(f).o)): MCU_OBJ_CFLAGS := -Os
 MCU_LDFLAGS := -nostdlib -Wl,--gc-sections -Llinker -Wl,--fatal-warnings
 # the float/double twin (host_sim/ref_ctl.c) needs <math.h>'s prototypes; tests/mcu/twin_libm.c defines them
 MCU_TWIN_CFLAGS := $(MCU_CFLAGS) -Itests/mcu/include
@@ -75,9 +78,18 @@ HAVE_MODEL_FX := $(wildcard model/model_fx.c)
 HAVE_REF_CTL  := $(wildcard host_sim/ref_ctl.c)
 HAVE_FW       := $(wildcard firmware/fw.h)
 
+# the data side of hal_mcu.c per image (hal/mcu/mcu_link.h): a sensor snapshot + torque latch
+# (link_none.c) unless an image names another; the chip's control image runs the CAN drive link
+# over bxCAN, pil_link the same link over a recorded bus (its transport is in the test)
+MCU_LINK_DEFAULT := hal/mcu/link_none.c
+MCU_LINK_m4f-hw_control := hal/mcu/link_can.c hal/mcu/can_bxcan.c hal/mcu/app_loop.c
+MCU_LINK_pil_link := hal/mcu/link_can.c hal/mcu/app_loop.c
+MCU_LINK_pil_link_bad := hal/mcu/link_can.c hal/mcu/app_loop.c
+mcu_link_srcs = $(or $(MCU_LINK_$(1)_$(2)),$(MCU_LINK_$(2)),$(MCU_LINK_DEFAULT))
+
 # images built for every emulated variant; the hardware variant gets the control image only
 MCU_IMAGES := selftest faulttest $(if $(HAVE_MODEL_FX),pil_qddot pil_qddot_bad bench_qddot) \
-              $(if $(HAVE_REF_CTL),bench_ref) $(if $(HAVE_FW),pil_fw pil_fw_bad bench_fw control)
+              $(if $(HAVE_REF_CTL),bench_ref) $(if $(HAVE_FW),pil_fw pil_fw_bad pil_link pil_link_bad bench_fw control)
 MCU_IMAGES_HW := $(if $(HAVE_FW),control)
 
 # sources per image (besides the HAL and board)
@@ -88,6 +100,8 @@ MCU_SRC_pil_qddot_bad := tests/mcu/pil_qddot.c $(MCU_BUILD)/gen/pil_qddot_bad.c 
 MCU_SRC_bench_qddot   := tests/mcu/bench_qddot.c tests/mcu/bench_mark.c $(MCU_CTL_SRCS)
 MCU_SRC_pil_fw        := tests/mcu/pil_fw.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)
 MCU_SRC_pil_fw_bad    := tests/mcu/pil_fw.c $(MCU_BUILD)/gen/pil_fw_bad.c $(MCU_CTL_SRCS)
+MCU_SRC_pil_link      := tests/mcu/pil_link.c $(MCU_BUILD)/gen/pil_link_vec.c $(MCU_CTL_SRCS)
+MCU_SRC_pil_link_bad  := tests/mcu/pil_link.c $(MCU_BUILD)/gen/pil_link_bad.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_fw      := tests/mcu/bench_fw.c tests/mcu/bench_mark.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)
 MCU_SRC_control       := hal/mcu/app_main.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_ref     := tests/mcu/bench_ref.c tests/mcu/bench_mark.c tests/mcu/twin_libm.c host_sim/ref_ctl.c
@@ -123,7 +137,8 @@ $(foreach v,$(MCU_VARIANTS),$(eval $(call MCU_VARIANT_RULES,$(v))))
 mcu_image_objs = $(if $(filter bench_ref,$(2)),$(call mcu_twin_objs,$(1),$(MCU_SRC_$(2))),$(if $(filter bench_ref_f,$(2)),$(call mcu_twinf_objs,$(1),$(MCU_SRC_$(2))),$(call mcu_objs,$(1),$(MCU_SRC_$(2)))))
 define MCU_IMAGE_RULE
 $(MCU_BUILD)/$(1)/$(2).elf: $(call mcu_image_objs,$(1),$(2)) \
-                           $(call mcu_objs,$(1),$(MCU_HAL_SRCS_$(1)) $(MCU_BOARDSRC_$(1))) linker/$(MCU_SECT_$(1)) linker/$(MCU_LDS_$(1))
+                           $(call mcu_objs,$(1),$(MCU_HAL_SRCS_$(1)) $(call mcu_link_srcs,$(1),$(2)) $(MCU_BOARDSRC_$(1))) \
+                           linker/$(MCU_SECT_$(1)) linker/$(MCU_LDS_$(1))
 	$(MCU_CC_$(1)) $(MCU_CPU_$(1)) $(MCU_LDFLAGS) -T$(MCU_LDS_$(1)) -Wl,-Map=$$(@:.elf=.map) -o $$@ $$(filter %.o,$$^) -lgcc
 endef
 mcu_twin_objs = $(patsubst %.c,$(MCU_BUILD)/$(1)/twin/%.o,$(2))
@@ -139,8 +154,9 @@ MCU_ELFS := $(foreach v,m4f m3,$(foreach i,$(MCU_IMAGES),$(MCU_BUILD)/$(v)/$(i).
 
 # rv32: the same sources (HAL, control path, PIL/selftest images; not bench_mark.c, GCC's noipa)
 # compile warning-free with clang for riscv32 too (compile only; the images are GCC's)
-MCU_RV_CLANG_SRCS := $(filter %.c,$(MCU_HAL_SRCS_rv32) $(MCU_BOARDSRC_rv32)) $(MCU_CTL_SRCS) hal/mcu/app_main.c \
-                     tests/mcu/selftest.c tests/mcu/faulttest.c $(if $(HAVE_MODEL_FX),tests/mcu/pil_qddot.c) $(if $(HAVE_FW),tests/mcu/pil_fw.c)
+MCU_RV_CLANG_SRCS := $(filter %.c,$(MCU_HAL_SRCS_rv32) $(MCU_BOARDSRC_rv32)) hal/mcu/link_none.c hal/mcu/link_can.c hal/mcu/app_loop.c \
+                     $(MCU_CTL_SRCS) hal/mcu/app_main.c \
+                     tests/mcu/selftest.c tests/mcu/faulttest.c $(if $(HAVE_MODEL_FX),tests/mcu/pil_qddot.c) $(if $(HAVE_FW),tests/mcu/pil_fw.c tests/mcu/pil_link.c)
 MCU_RV_CLANG_OBJS := $(patsubst %.c,$(MCU_BUILD)/rv32/clang/%.o,$(MCU_RV_CLANG_SRCS))
 $(MCU_BUILD)/rv32/clang/%.o: %.c
 	@mkdir -p $(@D)
@@ -173,6 +189,12 @@ $(MCU_BUILD)/gen/pil_fw_vec.c: $(BUILD)/host/biped-pilgen
 $(MCU_BUILD)/gen/pil_fw_bad.c: $(BUILD)/host/biped-pilgen
 	@mkdir -p $(@D)
 	$(BUILD)/host/biped-pilgen fw --corrupt 23 -o $@
+$(MCU_BUILD)/gen/pil_link_vec.c: $(BUILD)/host/biped-pilgen
+	@mkdir -p $(@D)
+	$(BUILD)/host/biped-pilgen link -o $@
+$(MCU_BUILD)/gen/pil_link_bad.c: $(BUILD)/host/biped-pilgen
+	@mkdir -p $(@D)
+	$(BUILD)/host/biped-pilgen link --corrupt 4001 -o $@
 
 # the instruction-counting TCG plugin (host gcc; declares the QEMU plugin v1 API itself)
 $(MCU_BUILD)/libicount.so: tests/mcu/icount_plugin.c

@@ -2,6 +2,7 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
+#include "app_loop.h"
 #include "fw.h"
 #include "gaits.h"
 #include "hal_mcu.h"
@@ -9,9 +10,10 @@
 
 /*
  * On the chip (m4f-hw) this is the whole firmware: the loop runs forever, one fw_tick per
- * SysTick interrupt (1 kHz). The commands (FW_CMD_WALK ...) and the drive link arrive over
- * CAN, which is not wired into hal_mcu.c yet (docs/mcu.md), so on a board it stays in INIT
- * or faults on invalid sensors, torque off: the safe state.
+ * SysTick interrupt (1 kHz), through the CAN drive link (link_can.c over bxCAN: commands to
+ * the drives, their replies and the IMU frame as the sensors, the fault policy), and the
+ * operator's commands over CAN (WALK, STOP, REENABLE; app_loop.c, docs/mcu.md). It walks only
+ * when told to: INIT until the sensors are valid, then IDLE (zero torque) until WALK.
  *
  * Emulated (MCU_EMULATED): the stub sensor source (hal_mcu_stub_sensors), fw_run for
  * APP_IDLE_TICKS ticks (INIT -> IDLE), FW_CMD_WALK, fw_run up to APP_TOTAL_TICKS, then the
@@ -73,6 +75,10 @@ int main(void)
     const fw_err_t e2 = fw_run(&g_fw);
     return report(e1, ec == FW_OK ? e2 : ec);
 #else
-    return fw_run(&g_fw) == FW_OK ? 0 : 1;
+    for (;;) { /* ends only on a HAL error; the drives are off by then */
+        const hal_err_t e = app_loop_once(&g_fw);
+        if (e != HAL_OK && e != HAL_ERR_TIMEOUT)
+            return 1;
+    }
 #endif
 }

@@ -3,6 +3,7 @@
 #include "mcu_board.h"
 
 #include "bxcan.h"
+#include "can_config.h"
 #include "mcu_regs.h"
 
 /*
@@ -75,7 +76,13 @@ void mcu_board_init(void)
     s_cpu_hz = BOARD_HZ; /* QEMU's netduinoplus2 SYSCLK */
 #else
     board_clock_init();
-    (void)bxcan_init(BXCAN_REPLY_ID);
+    /* early, so that the fault handlers can reach the drives; the drive link (can_bxcan.c)
+     * reads what came of it. The IDs the link reads: replies, IMU, operator commands, and our
+     * own command IDs (only another node can send those: spoofs, counted); the rest repeat. */
+    static const uint32_t ids[BXCAN_NFILTER_IDS] = {CAN_CFG_ID_MASTER, CAN_CFG_ID_IMU,     CAN_CFG_ID_OPERATOR,
+                                                    CAN_CFG_ID_DRIVE_A, CAN_CFG_ID_DRIVE_B, CAN_CFG_ID_MASTER,
+                                                    CAN_CFG_ID_MASTER, CAN_CFG_ID_MASTER};
+    (void)bxcan_init(ids);
 #endif
 }
 

@@ -84,24 +84,34 @@ static void bxcan_pins_and_clocks(void)
     GPIOB_AFRH = (GPIOB_AFRH & ~0xFFu) | (9u << 0) | (9u << 4);
 }
 
-/* Filter bank 0, 32-bit mask mode: ID and IDE and RTR must match exactly -> FIFO0. */
-static void bxcan_filter_exact(uint32_t rx_id)
+/* Filter banks 0 and 1 in 16-bit list mode: eight exact standard IDs (RM0090 32.7.4, figure
+ * 342: a 16-bit filter is STID[10:0] in bits 15:5, RTR bit 4, IDE bit 3, EXID[17:15] bits 2:0;
+ * RTR = IDE = 0 selects standard data frames), all to FIFO0. FRx(b) holds filters 4b .. 4b+3. */
+#define F16(id) ((uint32_t)(id) << 5)
+static void bxcan_filter_list(const uint32_t ids[BXCAN_NFILTER_IDS])
 {
     CAN_FMR |= FMR_FINIT;
-    CAN_FA1R &= ~1u;
-    CAN_FM1R &= ~1u;  /* mask mode */
-    CAN_FS1R |= 1u;   /* 32-bit scale */
-    CAN_FFA1R &= ~1u; /* FIFO0 */
-    CAN_FR1(0) = rx_id << XIR_STID_SHIFT;                         /* IDE = 0, RTR = 0 */
-    CAN_FR2(0) = (0x7FFu << XIR_STID_SHIFT) | XIR_IDE | XIR_RTR;  /* compare all of them */
-    CAN_FA1R |= 1u;
+    CAN_FA1R &= ~3u;
+    CAN_FM1R |= 3u;   /* list mode */
+    CAN_FS1R &= ~3u;  /* 16-bit scale */
+    CAN_FFA1R &= ~3u; /* FIFO0 */
+    for (unsigned b = 0; b < 2u; b++) {
+        CAN_FR1(b) = F16(ids[4u * b]) | (F16(ids[4u * b + 1u]) << 16);
+        CAN_FR2(b) = F16(ids[4u * b + 2u]) | (F16(ids[4u * b + 3u]) << 16);
+    }
+    CAN_FA1R |= 3u;
     CAN_FMR &= ~FMR_FINIT;
 }
 
-bxcan_err_t bxcan_init(uint32_t rx_id)
+static bxcan_err_t s_init_result = BXCAN_ETIMEOUT; /* until bxcan_init has run */
+
+static bxcan_err_t bxcan_init_once(const uint32_t rx_ids[BXCAN_NFILTER_IDS])
 {
-    if (rx_id > 0x7FFu)
+    if (rx_ids == NULL)
         return BXCAN_EARG;
+    for (unsigned k = 0; k < BXCAN_NFILTER_IDS; k++)
+        if (rx_ids[k] > 0x7FFu)
+            return BXCAN_EARG;
     bxcan_pins_and_clocks();
     CAN_MCR = (CAN_MCR & ~MCR_SLEEP) | MCR_INRQ;
     if (bxcan_wait_msr(MSR_INAK | MSR_SLAK, MSR_INAK) != BXCAN_OK)
@@ -109,10 +119,20 @@ bxcan_err_t bxcan_init(uint32_t rx_id)
     CAN_MCR = MCR_INRQ | MCR_ABOM | MCR_NART | MCR_TXFP;
     CAN_BTR = BXCAN_BTR;  /* normal mode: LBKM = SILM = 0 */
     CAN_IER = 0u;         /* polled: no CAN interrupt is enabled */
-    bxcan_filter_exact(rx_id);
+    bxcan_filter_list(rx_ids);
     CAN_MCR &= ~MCR_INRQ;
     return bxcan_wait_msr(MSR_INAK, 0u);
 }
+
+bxcan_err_t bxcan_init(const uint32_t rx_ids[BXCAN_NFILTER_IDS])
+{
+    s_init_result = bxcan_init_once(rx_ids);
+    return s_init_result;
+}
+
+bxcan_err_t bxcan_init_result(void) { return s_init_result; }
+
+bool bxcan_bus_off(void) { return (CAN_ESR & ESR_BOFF) != 0u; }
 
 bxcan_err_t bxcan_send(const bxcan_frame_t *frame)
 {

@@ -17,8 +17,8 @@
  *    bit timing for 1 Mbit/s at APB1 = 42 MHz (BRP 3, BS1 11 tq, BS2 2 tq, SJW 1: 14 tq,
  *    sample point 85.7 %), automatic bus-off recovery, TX in request order (TXFP), no
  *    automatic retransmission (NART: a late command is worse than a lost one, per the drive
- *    protocol), one 32-bit mask filter accepting exactly the standard data frame with the
- *    drives' reply ID into FIFO0, then normal mode. Every wait is bounded (BXCAN_WAIT_LIMIT).
+ *    protocol), two filter banks in 16-bit list mode accepting exactly the standard data frames
+ *    with eight given IDs into FIFO0, then normal mode. Every wait is bounded (BXCAN_WAIT_LIMIT).
  *  - bxcan_send(): one classical frame (11-bit ID, DLC <= 8) into a free transmit mailbox;
  *    never waits; BXCAN_EFULL when all three are busy.
  *  - bxcan_receive(): pops one frame from FIFO0 if there is one; never waits.
@@ -44,9 +44,14 @@ typedef struct {
     uint8_t data[8];
 } bxcan_frame_t;
 
-/* Initialise CAN1 at 1 Mbit/s accepting only standard frames with ID rx_id.
- * Returns BXCAN_OK, BXCAN_EARG, BXCAN_ETIMEOUT. */
-bxcan_err_t bxcan_init(uint32_t rx_id);
+#define BXCAN_NFILTER_IDS 8u /* two 16-bit list-mode banks */
+/* Initialise CAN1 at 1 Mbit/s accepting only standard data frames with one of the eight IDs
+ * rx_ids (repeat an ID to use fewer). Returns BXCAN_OK, BXCAN_EARG, BXCAN_ETIMEOUT. */
+bxcan_err_t bxcan_init(const uint32_t rx_ids[BXCAN_NFILTER_IDS]);
+/* What the last bxcan_init returned (BXCAN_ETIMEOUT before any). */
+bxcan_err_t bxcan_init_result(void);
+/* The controller is bus-off (ESR.BOFF; it recovers by itself, ABOM). */
+bool bxcan_bus_off(void);
 /* Queue one frame. BXCAN_OK, BXCAN_EARG, BXCAN_EFULL, BXCAN_EBUSOFF. Never blocks. */
 bxcan_err_t bxcan_send(const bxcan_frame_t *frame);
 /* Take one frame from FIFO0. BXCAN_OK, BXCAN_EEMPTY, BXCAN_EARG. Never blocks.

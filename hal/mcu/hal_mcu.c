@@ -1,8 +1,9 @@
-/* hal_mcu.c - the MCU backend of hal.h: control tick (mcu_tick.h: SysTick or CLINT), time, sensor snapshot, torque latch, faults */
+/* hal_mcu.c - the MCU backend of hal.h: control tick (mcu_tick.h: SysTick or CLINT), time, faults; sensors and torques through the image's link (mcu_link.h) */
 /* SPDX-License-Identifier: MIT */
 #include "hal_mcu.h"
 
 #include "mcu_board.h"
+#include "mcu_link.h"
 #include "mcu_regs.h"
 #include "mcu_tick.h"
 #include "semihost.h"
@@ -14,10 +15,6 @@ static uint32_t s_tick_limit;      /* 0 = unlimited */
 static uint32_t s_period_us;
 static uint64_t s_last_now_us;     /* for the never-decreasing guarantee */
 static bool s_started;
-static bool s_enabled;
-static bool s_have_sensors;
-static hal_sensors_t s_sensors;
-static q9_22_t s_torque_nm[HAL_NLEGS];
 static uint32_t s_faults;
 static hal_fault_t s_last_fault;
 
@@ -25,6 +22,9 @@ void hal_mcu_on_tick(void)
 {
     s_ticks = s_ticks + 1u;
 }
+
+/* the instant tick n began: the link's clock (mcu_link.h) */
+static uint64_t tick_us(uint32_t n) { return (uint64_t)n * s_period_us; }
 
 hal_err_t hal_init(uint32_t tick_period_us)
 {
@@ -36,13 +36,11 @@ hal_err_t hal_init(uint32_t tick_period_us)
     s_seen = 0u;
     s_missed = 0u;
     s_last_now_us = 0u;
-    s_enabled = false;
-    s_torque_nm[HAL_LEG_A] = 0;
-    s_torque_nm[HAL_LEG_B] = 0;
+    const hal_err_t link = mcu_link_init(tick_period_us);
     mcu_tick_start(tick_period_us);
     s_started = true;
     mcu_irq_enable();
-    return HAL_OK;
+    return link;
 }
 
 /* Ticks and the timer's phase read as one consistent pair. A tick whose interrupt is still
@@ -74,6 +72,8 @@ hal_err_t hal_wait_next_tick(void)
     if (s_tick_limit != 0u && s_seen >= s_tick_limit)
         return HAL_ERR_STOP;
     hal_err_t rc = HAL_OK;
+    const uint32_t began = s_seen; /* the tick whose frames the link takes in below */
+    mcu_link_before_wait();
     if (s_ticks != s_seen) {
         rc = HAL_ERR_TIMEOUT; /* the tick came while the previous step still ran */
         s_missed += s_ticks - s_seen;
@@ -90,6 +90,7 @@ hal_err_t hal_wait_next_tick(void)
         mcu_irq_enable();
     }
     s_seen = s_ticks;
+    mcu_link_after_tick(tick_us(began), tick_us(s_seen));
     return rc;
 }
 
@@ -97,19 +98,7 @@ hal_err_t hal_read_sensors(hal_sensors_t *out)
 {
     if (out == 0)
         return HAL_ERR_ARG;
-    if (s_have_sensors) {
-        *out = s_sensors;
-        return HAL_OK;
-    }
-    const hal_channel_t none = {0, 0, 0u, false};
-    out->hip[HAL_LEG_A] = none;
-    out->hip[HAL_LEG_B] = none;
-    out->imu_pitch = none;
-    out->foot_contact[HAL_LEG_A] = false;
-    out->foot_contact[HAL_LEG_B] = false;
-    out->contact_valid = false;
-    out->drive_fault[HAL_LEG_A] = 0u;
-    out->drive_fault[HAL_LEG_B] = 0u;
+    mcu_link_sensors(tick_us(s_seen), out);
     return HAL_OK;
 }
 
@@ -117,22 +106,15 @@ hal_err_t hal_write_torques(const q9_22_t torque_nm[HAL_NLEGS])
 {
     if (torque_nm == 0)
         return HAL_ERR_ARG;
-    if (!s_enabled)
-        return HAL_ERR_STATE;
-    s_torque_nm[HAL_LEG_A] = torque_nm[HAL_LEG_A];
-    s_torque_nm[HAL_LEG_B] = torque_nm[HAL_LEG_B];
-    return HAL_OK;
+    return mcu_link_write(torque_nm);
 }
 
 hal_err_t hal_drives_enable(bool enable)
 {
-    s_enabled = enable;
-    if (!enable) {
-        s_torque_nm[HAL_LEG_A] = 0;
-        s_torque_nm[HAL_LEG_B] = 0;
+    const hal_err_t rc = mcu_link_enable(enable, tick_us(s_seen));
+    if (!enable)
         mcu_board_drives_off();
-    }
-    return HAL_OK;
+    return rc;
 }
 
 void hal_report_fault(const hal_fault_t *fault)
@@ -141,36 +123,6 @@ void hal_report_fault(const hal_fault_t *fault)
         return;
     s_faults++;
     s_last_fault = *fault;
-}
-
-void hal_mcu_set_sensors(const hal_sensors_t *sensors)
-{
-    if (sensors == 0)
-        return;
-    s_sensors = *sensors;
-    s_have_sensors = true;
-}
-
-#ifdef MCU_EMULATED
-void hal_mcu_stub_sensors(void)
-{
-    const q2_29_t th1 = -FX_Q2_29(0.39269908169872414), th2 = FX_Q2_29(0.39269908169872414);
-    const q2_29_t th3 = FX_Q2_29(0.49647);
-    const hal_sensors_t sn = {
-        .hip = {{th3 - th1, 0, 0u, true}, {th3 - th2, 0, 0u, true}},
-        .imu_pitch = {th3, 0, 0u, true},
-        .foot_contact = {true, true},
-        .contact_valid = true,
-        .drive_fault = {0u, 0u},
-    };
-    hal_mcu_set_sensors(&sn);
-}
-#endif
-
-void hal_mcu_get_torques(q9_22_t torque_nm[HAL_NLEGS])
-{
-    torque_nm[HAL_LEG_A] = s_torque_nm[HAL_LEG_A];
-    torque_nm[HAL_LEG_B] = s_torque_nm[HAL_LEG_B];
 }
 
 void hal_mcu_set_tick_limit(uint32_t ticks)

@@ -15,17 +15,16 @@
  *    hal_wait_next_tick() sleeps in wfi until the count moves; it returns HAL_ERR_TIMEOUT when
  *    the tick had already come before the call (the previous step overran its period).
  *  - hal_time_now_us() = ticks * period + the part of the period the timer has counted.
- *  - Sensors and torques: the backend holds one sensor snapshot and one torque latch. On the
- *    emulator the test images fill the snapshot with hal_mcu_set_sensors() (processor in the
- *    loop); on a board the drive link (bxCAN replies, hal/mcu/bxcan.c) is where it would be
- *    filled, which is not wired up yet (docs/mcu.md). Until a snapshot is set every channel
- *    reads valid = false.
+ *  - Sensors and torques come from the image's link (mcu_link.h, chosen at link time): a
+ *    snapshot the test images fill with hal_mcu_set_sensors() and a torque latch (link_none.c;
+ *    until a snapshot is set every channel reads valid = false), or the CAN drive link
+ *    (link_can.c: the firmware's can_policy over bxCAN on the chip, docs/can.md).
  * The period must satisfy cpu_hz / 1e6 * period_us <= 2^24 (SysTick is 24 bits): at 168 MHz
  * the longest period is 99864 us; hal_init() returns HAL_ERR_ARG beyond. The CLINT's 64-bit
  * mtime makes any period of 100 .. 100000 us.
  */
 
-/* Replace the sensor snapshot hal_read_sensors() returns. */
+/* link_none.c: replace the sensor snapshot hal_read_sensors() returns. */
 void hal_mcu_set_sensors(const hal_sensors_t *sensors);
 /* The torques last accepted by hal_write_torques() (0 while disabled). */
 void hal_mcu_get_torques(q9_22_t torque_nm[HAL_NLEGS]);

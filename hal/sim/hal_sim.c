@@ -481,6 +481,12 @@ uint64_t hal_sim_tick(void) { return S.tick; }
 uint32_t hal_sim_tick_period_us(void) { return S.period_us; }
 hal_sim_stop_t hal_sim_stop_reason(void) { return S.stop; }
 const char *hal_sim_stop_text(void) { return S.stop_text; }
+void hal_sim_wire_set_tap(hal_sim_wire_tap_t tap, void *ctx)
+{
+    S.wire.tap = tap;
+    S.wire.tap_ctx = ctx;
+}
+const can_policy_t *hal_sim_wire_policy(void) { return S.cfg.can_wire ? &S.wire.pol : NULL; }
 bool hal_sim_drives_enabled(void) { return S.enabled; }
 uint32_t hal_sim_fault_count(void) { return S.n_faults; }
 

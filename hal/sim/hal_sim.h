@@ -7,6 +7,7 @@
 #include <stdint.h>
 
 #include "hal.h"
+#include "hal_sim_wire.h"
 #include "plant.h"
 
 /*
@@ -125,6 +126,12 @@ bool hal_sim_drives_enabled(void);
 /* TICK_CONTACT: ticks ended at a touchdown, and landings that happened inside an ordinary
  * tick (the look-ahead did not try them; 0 expected). Either pointer may be NULL. */
 void hal_sim_sync_stats(uint32_t *synced, uint32_t *missed);
+
+/* can_wire only (after hal_init, which clears it): tell tap of every frame the host side
+ * sends and receives (hal_sim_wire_tap_t), e.g. to record the bus for the MCU's drive-link
+ * PIL; and the host side's policy (mode, counters). NULL policy without the wire. */
+void hal_sim_wire_set_tap(hal_sim_wire_tap_t tap, void *ctx);
+const can_policy_t *hal_sim_wire_policy(void);
 
 /* Faults the firmware reported via hal_report_fault (ring of 256, oldest overwritten). */
 #define HAL_SIM_FAULT_LOG 256

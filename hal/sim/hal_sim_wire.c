@@ -22,8 +22,12 @@ static void send_tick(hal_sim_wire_t *w)
     for (unsigned i = 0; i < HAL_NLEGS; i++) {
         can_frame8_t f;
         can_policy_tx_frame(&w->pol, kind, i, w->torque_nm[i], &f);
-        if (can_mem_push(&w->to_far, &f)) w->pol.st.tx_frames++;
-        else w->pol.st.tx_dropped++;
+        if (can_mem_push(&w->to_far, &f)) {
+            w->pol.st.tx_frames++;
+            if (w->tap) w->tap(w->tap_ctx, false, &f);
+        } else {
+            w->pol.st.tx_dropped++;
+        }
     }
     w->sent_this_tick = true;
 }
@@ -61,7 +65,10 @@ void hal_sim_wire_exchange(hal_sim_wire_t *w, const plant_t *p, uint64_t now_us,
 void hal_sim_wire_receive(hal_sim_wire_t *w, uint64_t rx_us, uint64_t now_us)
 {
     can_frame8_t f;
-    for (unsigned k = 0; k < CAN_MEM_CAP && can_mem_pop(&w->to_host, &f); k++) (void)can_policy_rx(&w->pol, &f, rx_us);
+    for (unsigned k = 0; k < CAN_MEM_CAP && can_mem_pop(&w->to_host, &f); k++) {
+        if (w->tap) w->tap(w->tap_ctx, true, &f);
+        (void)can_policy_rx(&w->pol, &f, rx_us);
+    }
     can_policy_end_tick(&w->pol, now_us);
     w->sent_this_tick = false;
 }

@@ -31,6 +31,10 @@
  * hal_sim_wire_write, hal_drives_enable = hal_sim_wire_enable.
  * No allocation; the queues are bounded (CAN_MEM_CAP).
  */
+/* A frame the host side put on the bus (rx false: a command or poll, in send order) or took
+ * in (rx true: in drain order, before the policy sees it). */
+typedef void (*hal_sim_wire_tap_t)(void *ctx, bool rx, const can_frame8_t *f);
+
 typedef struct {
     can_policy_t pol;
     can_mem_queue_t to_far, to_host;
@@ -39,6 +43,8 @@ typedef struct {
     q9_22_t torque_nm[HAL_NLEGS];
     uint32_t period_us;
     uint32_t frames_on_bus;  /* every frame that crossed the in-memory bus */
+    hal_sim_wire_tap_t tap;  /* NULL, or told of every frame the host side sends and receives */
+    void *tap_ctx;
 } hal_sim_wire_t;
 
 /* Start at now_us (drives at rest, policy OK). drive_cfg NULL: the default drives. */
