@@ -3,6 +3,7 @@
 #include <stdint.h>
 
 #include "hal_mcu.h"
+#include "mcu_regs.h"
 #include "semihost.h"
 
 /* Reset_Handler must have copied this from flash and zeroed that. */
@@ -68,6 +69,30 @@ int main(void)
         return fail("wait ended without HAL_ERR_STOP", (uint32_t)-rc);
     if (waits != SELFTEST_TICKS)
         return fail("number of ticks waited", waits);
+    /* A tick boundary crossed with interrupts masked (as inside a critical section): the
+     * handler cannot count it, so hal_time_now_us must (the timer's pending flag: SysTick's
+     * ICSR.PENDSTSET, the CLINT's mtime >= mtimecmp), and once unmasked the count catches up
+     * without the time going back. */
+    mcu_irq_disable();
+    const uint32_t t0 = hal_mcu_ticks();
+    const uint64_t boundary_us = (uint64_t)(t0 + 1u) * SELFTEST_PERIOD_US, past_us = boundary_us + SELFTEST_PERIOD_US / 4u;
+    uint64_t masked_us = hal_time_now_us();
+    for (uint32_t i = 0; i < 10000000u && masked_us < past_us; i++)
+        masked_us = hal_time_now_us();
+    const uint32_t t_masked = hal_mcu_ticks();
+    mcu_irq_enable();
+    mcu_dsb_isb();
+    const uint64_t after_us = hal_time_now_us();
+    if (masked_us < past_us)
+        return fail("masked: time did not pass the tick boundary (us into the tick)", (uint32_t)(masked_us % SELFTEST_PERIOD_US));
+    if (t_masked != t0)
+        return fail("masked: the tick handler ran with interrupts masked, ticks", t_masked - t0);
+    if (masked_us >= boundary_us + SELFTEST_PERIOD_US / 2u)
+        return fail("masked: time beyond the pending tick's first half (us)", (uint32_t)(masked_us - boundary_us));
+    if (hal_mcu_ticks() != t0 + 1u)
+        return fail("unmasked: the pending tick was not counted, ticks", hal_mcu_ticks() - t0);
+    if (after_us < masked_us || after_us >= masked_us + SELFTEST_PERIOD_US)
+        return fail("unmasked: time jumped (us)", (uint32_t)(after_us - masked_us));
     const q9_22_t t_nm[2] = {FX_Q9_22(1.5), FX_Q9_22(-2.0)};
     if (hal_write_torques(t_nm) != HAL_ERR_STATE)
         return fail("torques accepted while disabled", 0u);
