@@ -129,6 +129,7 @@ peak_check() { # $1 image, $2 output line prefix, $3 trap handlers to add to the
 }
 peak_check pil_fw "pil fw" 0
 peak_check control control 1 -icount shift=5,sleep=off
+peak_check pil_link "pil link" 1 -icount shift=5,sleep=off
 
 # 7. instruction counts, two independent ways: the TCG plugin (make bench) and the core's own
 # minstret, exact under -icount shift=0; fw_step on the WALK ticks of the trace, worst and sum
