@@ -85,11 +85,12 @@ MCU_LINK_DEFAULT := hal/mcu/link_none.c
 MCU_LINK_m4f-hw_control := hal/mcu/link_can.c hal/mcu/can_bxcan.c hal/mcu/app_loop.c
 MCU_LINK_pil_link := hal/mcu/link_can.c hal/mcu/app_loop.c
 MCU_LINK_pil_link_bad := hal/mcu/link_can.c hal/mcu/app_loop.c
+MCU_LINK_link_ops := hal/mcu/link_can.c hal/mcu/app_loop.c
 mcu_link_srcs = $(or $(MCU_LINK_$(1)_$(2)),$(MCU_LINK_$(2)),$(MCU_LINK_DEFAULT))
 
 # images built for every emulated variant; the hardware variant gets the control image only
 MCU_IMAGES := selftest faulttest $(if $(HAVE_MODEL_FX),pil_qddot pil_qddot_bad bench_qddot) \
-              $(if $(HAVE_REF_CTL),bench_ref) $(if $(HAVE_FW),pil_fw pil_fw_bad pil_link pil_link_bad bench_fw control)
+              $(if $(HAVE_REF_CTL),bench_ref) $(if $(HAVE_FW),pil_fw pil_fw_bad pil_link pil_link_bad link_ops bench_fw control)
 MCU_IMAGES_HW := $(if $(HAVE_FW),control)
 
 # sources per image (besides the HAL and board)
@@ -102,6 +103,7 @@ MCU_SRC_pil_fw        := tests/mcu/pil_fw.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_
 MCU_SRC_pil_fw_bad    := tests/mcu/pil_fw.c $(MCU_BUILD)/gen/pil_fw_bad.c $(MCU_CTL_SRCS)
 MCU_SRC_pil_link      := tests/mcu/pil_link.c $(MCU_BUILD)/gen/pil_link_vec.c $(MCU_CTL_SRCS)
 MCU_SRC_pil_link_bad  := tests/mcu/pil_link.c $(MCU_BUILD)/gen/pil_link_bad.c $(MCU_CTL_SRCS)
+MCU_SRC_link_ops      := tests/mcu/link_ops.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_fw      := tests/mcu/bench_fw.c tests/mcu/bench_mark.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)
 MCU_SRC_control       := hal/mcu/app_main.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_ref     := tests/mcu/bench_ref.c tests/mcu/bench_mark.c tests/mcu/twin_libm.c host_sim/ref_ctl.c
@@ -156,7 +158,7 @@ MCU_ELFS := $(foreach v,m4f m3,$(foreach i,$(MCU_IMAGES),$(MCU_BUILD)/$(v)/$(i).
 # compile warning-free with clang for riscv32 too (compile only; the images are GCC's)
 MCU_RV_CLANG_SRCS := $(filter %.c,$(MCU_HAL_SRCS_rv32) $(MCU_BOARDSRC_rv32)) hal/mcu/link_none.c hal/mcu/link_can.c hal/mcu/app_loop.c \
                      $(MCU_CTL_SRCS) hal/mcu/app_main.c \
-                     tests/mcu/selftest.c tests/mcu/faulttest.c $(if $(HAVE_MODEL_FX),tests/mcu/pil_qddot.c) $(if $(HAVE_FW),tests/mcu/pil_fw.c tests/mcu/pil_link.c)
+                     tests/mcu/selftest.c tests/mcu/faulttest.c $(if $(HAVE_MODEL_FX),tests/mcu/pil_qddot.c) $(if $(HAVE_FW),tests/mcu/pil_fw.c tests/mcu/pil_link.c tests/mcu/link_ops.c)
 MCU_RV_CLANG_OBJS := $(patsubst %.c,$(MCU_BUILD)/rv32/clang/%.o,$(MCU_RV_CLANG_SRCS))
 $(MCU_BUILD)/rv32/clang/%.o: %.c
 	@mkdir -p $(@D)

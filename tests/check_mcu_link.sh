@@ -1,5 +1,5 @@
 #!/bin/sh
-# check_mcu_link.sh - the MCU drive link (hal_mcu + link_can.c + can_policy) replays a walk's recorded CAN bus on M4F, M3 and RV32 and sends every frame bit for bit as the host did
+# check_mcu_link.sh - the MCU drive link (hal_mcu + link_can.c + can_policy) on M4F, M3, RV32: a walk's recorded CAN bus replayed (every frame sent bit for bit as the host did), and the operator commands and a drive fault against scripted drives
 # SPDX-License-Identifier: MIT
 set -u
 BUILD=${BUILD:-build}
@@ -33,6 +33,13 @@ for v in m4f m3 rv32; do
         echo "$out" | head -n 8; echo "FAIL: $v pil_link_bad: the corrupted frame was not caught (exit $rc)"; fail=1
     else
         echo "$v pil_link_bad: corrupted frame caught: $(echo "$out" | grep -m1 MISMATCH | cut -c1-80)... (exit 1)"
+    fi
+    # the operator's commands and a drive fault against scripted drives (tests/mcu/link_ops.c)
+    out=$(sh tests/mcu/qemu_run.sh "$v" "$BUILD/mcu/$v/link_ops.elf" -icount shift=5,sleep=off 2>&1); rc=$?
+    line=$(echo "$out" | grep "^link ops: [0-9]* ticks")
+    echo "$v link_ops: $line (exit $rc)"
+    if [ $rc -ne 0 ] || ! echo "$line" | grep -q "; ok$"; then
+        echo "$out" | head -n 12; echo "FAIL: $v link_ops: walk / stop / drive fault / re-enable / walk did not go as scripted"; fail=1
     fi
 done
 exit $fail
