@@ -147,10 +147,13 @@ mcu_twin_objs = $(patsubst %.c,$(MCU_BUILD)/$(1)/twin/%.o,$(2))
 mcu_twinf_objs = $(patsubst %.c,$(MCU_BUILD)/$(1)/twinf/%.o,$(2))
 $(foreach v,m4f m3,$(foreach i,$(MCU_IMAGES),$(eval $(call MCU_IMAGE_RULE,$(v),$(i)))))
 $(foreach i,$(MCU_IMAGES_HW),$(eval $(call MCU_IMAGE_RULE,m4f-hw,$(i))))
+# the MPS2 AN385 models a real watchdog (the CMSDK APB watchdog; netduinoplus2's IWDG is a stub)
+MCU_SRC_wdt_test := tests/mcu/wdt_test.c
+$(eval $(call MCU_IMAGE_RULE,m3,wdt_test))
 $(foreach i,$(MCU_IMAGES_rv32),$(eval $(call MCU_IMAGE_RULE,rv32,$(i))))
 
 MCU_ELFS := $(foreach v,m4f m3,$(foreach i,$(MCU_IMAGES),$(MCU_BUILD)/$(v)/$(i).elf)) \
-            $(foreach i,$(MCU_IMAGES_HW),$(MCU_BUILD)/m4f-hw/$(i).elf) \
+            $(foreach i,$(MCU_IMAGES_HW),$(MCU_BUILD)/m4f-hw/$(i).elf) $(MCU_BUILD)/m3/wdt_test.elf \
             $(foreach i,$(MCU_IMAGES_rv32),$(MCU_BUILD)/rv32/$(i).elf) \
             $(MCU_BUILD)/m4f-hw/bxcan_check.o
 

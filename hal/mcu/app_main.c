@@ -13,7 +13,9 @@
  * SysTick interrupt (1 kHz), through the CAN drive link (link_can.c over bxCAN: commands to
  * the drives, their replies and the IMU frame as the sensors, the fault policy), and the
  * operator's commands over CAN (WALK, STOP, REENABLE; app_loop.c, docs/mcu.md). It walks only
- * when told to: INIT until the sensors are valid, then IDLE (zero torque) until WALK.
+ * when told to: INIT until the sensors are valid, then IDLE (zero torque) until WALK. The
+ * IWDG watchdog (HAL_MCU_WDT_TIMEOUT_US, 10 ms) resets the chip if the loop stops coming round;
+ * it then starts again in INIT, and the drives' own 25 ms timeout is the backstop behind it.
  *
  * Emulated (MCU_EMULATED): the stub sensor source (hal_mcu_stub_sensors), fw_run for
  * APP_IDLE_TICKS ticks (INIT -> IDLE), FW_CMD_WALK, fw_run up to APP_TOTAL_TICKS, then the
@@ -75,6 +77,7 @@ int main(void)
     const fw_err_t e2 = fw_run(&g_fw);
     return report(e1, ec == FW_OK ? e2 : ec);
 #else
+    hal_mcu_watchdog_start(HAL_MCU_WDT_TIMEOUT_US);
     for (;;) { /* ends only on a HAL error; the drives are off by then */
         const hal_err_t e = app_loop_once(&g_fw);
         if (e != HAL_OK && e != HAL_ERR_TIMEOUT)

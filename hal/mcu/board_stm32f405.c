@@ -95,3 +95,41 @@ void mcu_board_drives_off(void)
     bxcan_send_exit_motor_mode(BXCAN_DRIVE_ID_B);
 #endif
 }
+
+/* IWDG (RM0090 21): counts the ~32 kHz LSI down from RLR through the prescaler; at 0 it resets
+ * the chip; KR = 0xAAAA reloads (the kick). Prescaler /4 (PR = 0): 8 counts per ms, RLR <= 4095
+ * (512 ms). LSI is 17..47 kHz over temperature and parts, so the timeout is that loose: 10 ms
+ * nominal is 6.8..18.8 ms. Hardware only: netduinoplus2's IWDG is a stub, skipped emulated. */
+#define IWDG_KR MCU_REG32(0x40003000u)
+#define IWDG_PR MCU_REG32(0x40003004u)
+#define IWDG_RLR MCU_REG32(0x40003008u)
+#define IWDG_SR MCU_REG32(0x4000300Cu)
+
+void mcu_board_wdt_start(uint32_t timeout_us)
+{
+#ifdef MCU_EMULATED
+    (void)timeout_us;
+#else
+    uint32_t rl = timeout_us / 125u; /* 8 counts per ms */
+    if (rl < 1u)
+        rl = 1u;
+    if (rl > 0xFFFu)
+        rl = 0xFFFu;
+    IWDG_KR = 0xCCCCu; /* start (also starts the LSI) */
+    IWDG_KR = 0x5555u; /* unlock PR, RLR */
+    IWDG_PR = 0u;
+    IWDG_RLR = rl;
+    for (uint32_t i = 0; i < 100000u && IWDG_SR != 0u; i++) {
+    }
+    IWDG_KR = 0xAAAAu;
+#endif
+}
+
+void mcu_board_wdt_kick(void)
+{
+#ifndef MCU_EMULATED
+    IWDG_KR = 0xAAAAu;
+#endif
+}
+
+bool mcu_board_wdt_fired(void) { return false; /* the IWDG resets, it raises no interrupt */ }

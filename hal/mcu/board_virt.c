@@ -23,3 +23,8 @@ void mcu_board_init(void)
 void mcu_board_drives_off(void)
 {
 }
+
+/* QEMU virt has no watchdog. */
+void mcu_board_wdt_start(uint32_t timeout_us) { (void)timeout_us; }
+void mcu_board_wdt_kick(void) {}
+bool mcu_board_wdt_fired(void) { return false; }

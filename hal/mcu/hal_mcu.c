@@ -15,6 +15,7 @@ static uint32_t s_tick_limit;      /* 0 = unlimited */
 static uint32_t s_period_us;
 static uint64_t s_last_now_us;     /* for the never-decreasing guarantee */
 static bool s_started;
+static bool s_wdt_on;
 static uint32_t s_faults;
 static hal_fault_t s_last_fault;
 
@@ -90,6 +91,8 @@ hal_err_t hal_wait_next_tick(void)
         mcu_irq_enable();
     }
     s_seen = s_ticks;
+    if (s_wdt_on)
+        mcu_board_wdt_kick(); /* the loop came round: from here, not from the tick interrupt */
     mcu_link_after_tick(tick_us(began), tick_us(s_seen));
     return rc;
 }
@@ -123,6 +126,12 @@ void hal_report_fault(const hal_fault_t *fault)
         return;
     s_faults++;
     s_last_fault = *fault;
+}
+
+void hal_mcu_watchdog_start(uint32_t timeout_us)
+{
+    mcu_board_wdt_start(timeout_us);
+    s_wdt_on = true;
 }
 
 void hal_mcu_set_tick_limit(uint32_t ticks)

@@ -36,6 +36,14 @@ void hal_mcu_get_torques(q9_22_t torque_nm[HAL_NLEGS]);
  * the control image shows the loop, not a walk (the walk is pil_fw's trace). */
 void hal_mcu_stub_sensors(void);
 #endif
+/* Start the board's watchdog (mcu_board.h: it cannot be stopped): from now on every
+ * hal_wait_next_tick kicks it once its tick has come, so a loop that stops coming round
+ * (a step that hangs, a lost tick interrupt) trips it after timeout_us: on the MPS2 an NMI
+ * whose handler turns the drives off and reports, on the STM32F405 a reset (the firmware
+ * restarts in INIT, zero torque, and walks again only on the operator's command). The
+ * timeout must exceed a period plus the longest step. */
+#define HAL_MCU_WDT_TIMEOUT_US 10000u /* 10 ticks at 1 kHz; shorter than the drives' 25 ms */
+void hal_mcu_watchdog_start(uint32_t timeout_us);
 /* Emulation: hal_wait_next_tick() returns HAL_ERR_STOP after this many ticks (0 = never). */
 void hal_mcu_set_tick_limit(uint32_t ticks);
 #if defined(__riscv)

@@ -3,6 +3,7 @@
 #ifndef MCU_BOARD_H
 #define MCU_BOARD_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 /*
@@ -20,6 +21,16 @@ uint32_t mcu_board_cpu_hz(void);
 void mcu_board_init(void);
 /* Torque off now: called from fault handlers, so it must not block, wait or fault. */
 void mcu_board_drives_off(void);
+/* The board's independent watchdog, once started never stopped: it trips when it is not
+ * kicked for timeout_us (hal_mcu.c kicks it once a control tick, from the loop, not from the
+ * tick interrupt). MPS2 AN385: the CMSDK APB watchdog, first expiry an NMI (the fault handler:
+ * drives off, report), the second a reset. STM32F405: the IWDG from the 32 kHz LSI, a reset
+ * (hardware only: QEMU's netduinoplus2 IWDG is a stub, so the emulated image skips it).
+ * QEMU virt (RV32): none, no-ops. */
+void mcu_board_wdt_start(uint32_t timeout_us);
+void mcu_board_wdt_kick(void);
+/* The watchdog has expired (its interrupt is pending): how the fault handler names an NMI. */
+bool mcu_board_wdt_fired(void);
 /* Cortex-M: number of external interrupt lines of the part (size of the vector table).
  * RISC-V: where the CLINT is and the rate its mtime counts at (tick_clint.c). */
 #if defined(MCU_BOARD_STM32F405)

@@ -54,6 +54,8 @@ void mcu_fault_handler(void)
     const uint32_t exc = ipsr & 0x1FFu;
     semihost_puts("FAULT: exception ");
     semihost_put_u32(exc);
+    if (exc == 2u && mcu_board_wdt_fired())
+        semihost_puts(" (watchdog)");
     semihost_puts(" CFSR=");
     semihost_put_hex32(MCU_SCB_CFSR);
     semihost_puts(" HFSR=");
