@@ -43,6 +43,17 @@
 #define CAN_CFG_OP_REENABLE 3u
 #define CAN_CFG_NDRIVES 2
 
+/* How each hip drive is mounted (the host's policy and the simulated drives both use it):
+ * the hip angle of hal.h is phi = dir * p_drive + zero and the torque on the joint is
+ * dir * t_drive, so dir -1 is a drive mounted the other way round (mirror-mounted hips) and
+ * zero the hip angle at which the drive reads 0, in microradians (an integer, so that it can
+ * be checked here; |zero| < pi). Defaults: +1 and 0, the drive reads phi itself (zero it with
+ * the leg along the torso: docs/can.md). */
+#define CAN_CFG_DIR_A 1
+#define CAN_CFG_DIR_B 1
+#define CAN_CFG_ZERO_A_URAD 0
+#define CAN_CFG_ZERO_B_URAD 0
+
 /* Control period and the fault policy's limits (firmware/can_policy.h). */
 #define CAN_CFG_TICK_US 1000u
 #define CAN_CFG_STALE_DEGRADE_TICKS 3u   /* misses in a row -> degrade (zero torque) */
@@ -61,6 +72,13 @@
 #endif
 #if CAN_CFG_ID_OPERATOR <= 0x7F || CAN_CFG_ID_OPERATOR > 0x7FF || CAN_CFG_ID_OPERATOR == CAN_CFG_ID_IMU
 #error "the operator ID must be an 11-bit ID outside the drive range, not the IMU's"
+#endif
+#if (CAN_CFG_DIR_A != 1 && CAN_CFG_DIR_A != -1) || (CAN_CFG_DIR_B != 1 && CAN_CFG_DIR_B != -1)
+#error "a drive's direction is +1 or -1"
+#endif
+#if CAN_CFG_ZERO_A_URAD <= -3141592 || CAN_CFG_ZERO_A_URAD >= 3141592 || CAN_CFG_ZERO_B_URAD <= -3141592 || \
+    CAN_CFG_ZERO_B_URAD >= 3141592
+#error "a drive's zero must lie inside (-pi, pi)"
 #endif
 #if CAN_CFG_SAFE_AFTER_US >= CAN_CFG_DRIVE_TIMEOUT_US
 #error "the host must give up before the drives time out (the drive timeout is the backstop)"

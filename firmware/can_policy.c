@@ -8,6 +8,10 @@ void can_policy_config_default(can_policy_config_t *cfg)
 {
     cfg->drive_id[0] = CAN_CFG_ID_DRIVE_A;
     cfg->drive_id[1] = CAN_CFG_ID_DRIVE_B;
+    cfg->dir[0] = CAN_CFG_DIR_A;
+    cfg->dir[1] = CAN_CFG_DIR_B;
+    cfg->zero_rad[0] = (q2_29_t)((int64_t)CAN_CFG_ZERO_A_URAD * 536870912 / 1000000); /* urad -> q2_29 */
+    cfg->zero_rad[1] = (q2_29_t)((int64_t)CAN_CFG_ZERO_B_URAD * 536870912 / 1000000);
     cfg->master_id = CAN_CFG_ID_MASTER;
     cfg->stale_degrade_ticks = CAN_CFG_STALE_DEGRADE_TICKS;
     cfg->safe_after_us = CAN_CFG_SAFE_AFTER_US;
@@ -154,6 +158,22 @@ can_policy_tx_t can_policy_next_tx(can_policy_t *p)
     return p->mode == CAN_POLICY_DEGRADED ? CAN_POLICY_TX_ZERO : CAN_POLICY_TX_TORQUE;
 }
 
+/* dir * x for dir = +-1, saturated (-INT32_MIN) */
+static int32_t mount_sign(int8_t dir, int32_t x)
+{
+    if (dir >= 0) return x;
+    return x == INT32_MIN ? INT32_MAX : -x;
+}
+
+/* dir * p + zero, wrapped to [-pi, pi) (p from can_proto_pos_to_q2_29: in [-pi, pi); |zero| < pi) */
+static q2_29_t mount_angle(int8_t dir, q2_29_t zero, q2_29_t p)
+{
+    int64_t a = (int64_t)mount_sign(dir, p) + zero; /* |a| < 2 pi */
+    if (a >= (int64_t)FX_PI_Q2_29) a -= 2 * (int64_t)FX_PI_Q2_29;
+    else if (a < -(int64_t)FX_PI_Q2_29) a += 2 * (int64_t)FX_PI_Q2_29;
+    return (q2_29_t)a;
+}
+
 void can_policy_tx_frame(const can_policy_t *p, can_policy_tx_t kind, unsigned i, q9_22_t torque_nm, can_frame8_t *f)
 {
     uint8_t id = p->cfg.drive_id[i < CAN_POLICY_NDRIVES ? i : 0];
@@ -161,7 +181,9 @@ void can_policy_tx_frame(const can_policy_t *p, can_policy_tx_t kind, unsigned i
     switch (kind) {
     case CAN_POLICY_TX_ENTER: can_proto_special_frame(CAN_SPECIAL_ENTER, id, f); break;
     case CAN_POLICY_TX_EXIT: can_proto_special_frame(CAN_SPECIAL_EXIT, id, f); break;
-    case CAN_POLICY_TX_TORQUE: can_proto_torque_frame(r, id, torque_nm, f); break;
+    case CAN_POLICY_TX_TORQUE:
+        can_proto_torque_frame(r, id, mount_sign(p->cfg.dir[i < CAN_POLICY_NDRIVES ? i : 0], torque_nm), f);
+        break;
     case CAN_POLICY_TX_ZERO:
     default: can_proto_torque_frame(r, id, 0, f); break;
     }
@@ -181,8 +203,10 @@ void can_policy_sensors(const can_policy_t *p, uint64_t now_us, uint32_t period_
     *out = (hal_sensors_t){0};
     for (unsigned i = 0; i < HAL_NLEGS && i < CAN_POLICY_NDRIVES; i++) {
         const can_reply_t *r = &p->last[i];
-        fill_channel(&out->hip[i], p->have[i], can_proto_pos_to_q2_29(r->p_rad), can_proto_rate_to_q5_26(r->v_rad_s),
-                     now_us, p->last_rx_us[i], p->miss_run[i] < p->cfg.stale_degrade_ticks);
+        const int8_t dir = p->cfg.dir[i];
+        fill_channel(&out->hip[i], p->have[i], mount_angle(dir, p->cfg.zero_rad[i], can_proto_pos_to_q2_29(r->p_rad)),
+                     mount_sign(dir, can_proto_rate_to_q5_26(r->v_rad_s)), now_us, p->last_rx_us[i],
+                     p->miss_run[i] < p->cfg.stale_degrade_ticks);
         out->drive_fault[i] = p->have[i] ? r->fault : 0u;
     }
     const can_imu_msg_t *m = &p->imu;

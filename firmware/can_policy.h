@@ -46,6 +46,9 @@ typedef enum { CAN_POLICY_TX_ZERO = 0, CAN_POLICY_TX_ENTER = 1, CAN_POLICY_TX_TO
 
 typedef struct {
     uint8_t drive_id[CAN_POLICY_NDRIVES];
+    /* mounting (firmware/can_config.h): phi = dir p_drive + zero, joint torque = dir t_drive */
+    int8_t dir[CAN_POLICY_NDRIVES];             /* +1 or -1 */
+    q2_29_t zero_rad[CAN_POLICY_NDRIVES];       /* |zero| < pi */
     uint32_t master_id;
     uint32_t stale_degrade_ticks;
     uint32_t safe_after_us;

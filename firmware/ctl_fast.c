@@ -17,7 +17,7 @@
  *    so Lg Lf h = H D^-1 B needs only n(B e1) = -ef - k3, n(B e2) = -k2 - k3, and
  *    H D^-1 bias only n(bias): three numerators sharing k2, k3 and one 1 / det D.
  *  - 1 / det D and 1 / det Lg Lf h: ctl_recip (normalise, one 32/32 UDIV, one Newton step).
- *  - Bezier: ctl_prepare elevates the gait to degree 6 (the same polynomials), differences
+ *  - Bezier: ctl_prepare (ctl_prep.c) elevates the gait to degree 6 (the same polynomials), differences
  *    and scales the weights once and elevates the derivative weights to degree 6 too; a
  *    tick computes the seven Bernstein basis values of degree 6 (13 products, shared by
  *    both outputs and all three sums, straight-line code), and b, h = -b' s', -b'' s'^2
@@ -31,46 +31,7 @@
  * does not fit its int32 format marks the result CTL_ENUMERIC (u = 0).
  */
 
-#if (-1 >> 1) != -1
-#error "ctl_fast.c needs an arithmetic right shift of negative integers"
-#endif
-
-#define ONE30 ((int32_t)1 << 30)
-
-/* An empty asm that hides a value's range from the optimiser (no instruction): GCC 12
- * knows the basis values are >= 0 and multiplies by them with umull + mla (plus the
- * sign fix-ups) instead of one smlal. */
-#define OPAQUE(x) __asm__("" : "+r"(x))
-
-/* round(p / 2^n) (half up), n >= 1 */
-static inline int64_t rs(int64_t p, unsigned n) { return (p + ((int64_t)1 << (n - 1u))) >> n; }
-/* a * b / 2^n rounded, as int64; one SMULL */
-static inline int64_t mr(int32_t a, int32_t b, unsigned n)
-{
-    OPAQUE(a); /* see OPAQUE: keeps this one SMULL when GCC knows a range of a or b */
-    OPAQUE(b);
-    return rs((int64_t)a * (int64_t)b, n);
-}
-
-/* a * b as int64, one SMULL (OPAQUE: see above) */
-static inline int64_t mul(int32_t a, int32_t b)
-{
-    OPAQUE(a);
-    OPAQUE(b);
-    return (int64_t)a * (int64_t)b;
-}
-
-/* x saturated to int32 (*bad set when it does not fit). The fit test compares the high
- * word with the low word's sign (asr, cmp, branch) instead of two 64-bit compares. */
-static inline int32_t sat(int64_t x, int *bad)
-{
-    const int32_t lo = (int32_t)(uint32_t)(uint64_t)x, hi = (int32_t)(x >> 32);
-    if (__builtin_expect(hi != (lo >> 31), 0)) {
-        *bad = 1;
-        return hi < 0 ? INT32_MIN : INT32_MAX;
-    }
-    return lo;
-}
+#include "ctl_fast_ops.h"
 
 /*
  * 1/x for 0 < x < 2^31: returns R in (2^30, 2^31) and *e with 1/x = R 2^-*e, relative
@@ -105,91 +66,6 @@ static inline void trig_diff(const ctl_trig_t *t, ctl_diff_t *d)
     d->c12 = (int32_t)rs((int64_t)c1 * c2 + (int64_t)s1 * s2, 30u);
     d->s13 = (int32_t)rs((int64_t)s1 * c3 - (int64_t)c1 * s3, 30u);
     d->c13 = (int32_t)rs((int64_t)c1 * c3 + (int64_t)s1 * s3, 30u);
-}
-
-/* round(n / d), ties away from zero, d > 0 (prep time only: one 64-bit division) */
-static int64_t div_rnd(int64_t n, int64_t d) { return n >= 0 ? (2 * n + d) / (2 * d) : -((-2 * n + d) / (2 * d)); }
-
-/* Degree elevation of a Bezier curve from degree m to GAIT_MAX_DEGREE, in place (the same
- * polynomial): a'_i = (i a_{i-1} + (n + 1 - i) a_i) / (n + 1), each step rounded to
- * nearest. Used on Q.45 points (16 guard bits below Q2.29; |a| < 2^55): each step rounds by
- * 2^-46, negligible against the int32 weights derived from them. Prep time only. */
-static void elevate(int64_t a[GAIT_MAX_DEGREE + 1], int32_t m)
-{
-    for (int32_t n = m; n < GAIT_MAX_DEGREE; n++) {
-        int64_t prev = a[0];
-        for (int32_t i = 1; i <= n; i++) {
-            const int64_t cur = a[i];
-            a[i] = div_rnd(i * prev + (n + 1 - i) * cur, n + 1);
-            prev = cur;
-        }
-        a[n + 1] = prev;
-    }
-}
-
-/* sat() out of line, for the prep-time code (keeps ctl_prepare small; not per tick) */
-static int32_t __attribute__((noinline)) psat(int64_t x, int *bad) { return sat(x, bad); }
-
-void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *p)
-{
-    static const ctl_prep_t zero = {0};
-    *p = zero;
-    p->model = *model;
-    p->gains = *gains;
-    p->theta1_plus_rad = g->theta1_plus_rad;
-    p->ds_dtheta1_per_rad = g->ds_dtheta1_per_rad;
-    const int32_t m = g->degree;
-    if (m < 3 || m > GAIT_MAX_DEGREE) { p->bad = true; return; }
-    p->degree = m;
-    int bad = 0;
-    p->ng1c = psat(-(int64_t)model->g1c, &bad);
-    p->ng3c = psat(-(int64_t)model->g3c, &bad);
-    p->nef = psat(-(int64_t)model->ef, &bad);
-    p->ncf13 = psat(-(int64_t)model->cf13, &bad);
-    p->np12 = psat(-(int64_t)model->p12, &bad);
-    p->np13 = psat(-(int64_t)model->p13, &bad);
-    p->p0_q54 = (int64_t)model->p0 * ONE30 + (ONE30 >> 1);                         /* |.| < 2^61 */
-    p->a00_q55 = 2 * (int64_t)model->inv_d33 * ((int64_t)1 << 27) + ((int64_t)1 << 26); /* < 2^59 */
-    p->a11_q55 = -2 * (int64_t)model->inv_d22 * ((int64_t)1 << 27) + ((int64_t)1 << 26);
-    p->nkp = psat(-(int64_t)gains->kp_per_s2, &bad);
-    p->nkd8 = psat(-(int64_t)gains->kd_per_s * 8, &bad);
-    const int32_t sp2 = psat(mr(g->ds_dtheta1_per_rad, g->ds_dtheta1_per_rad, 26u), &bad); /* Q5.26 */
-    const int64_t mm = GAIT_MAX_DEGREE;
-    for (int k = 0; k < GAIT_NOUT; k++) {
-        /* a: alpha (Q.45, |a| < 2^47) elevated to degree M = 6; d1: M (a_{i+1} - a_i), the
-         * degree-5 points of b' (< 2^51); d2: M (M - 1) (a_{i+2} - 2 a_{i+1} + a_i), the
-         * degree-4 points of b'' (< 2^54); both elevated to degree 6 so that one basis
-         * serves all three sums (elevation keeps each point inside the hull of the old
-         * ones: the same ranges) */
-        int64_t a[GAIT_MAX_DEGREE + 1], d1[GAIT_MAX_DEGREE + 1] = {0}, d2[GAIT_MAX_DEGREE + 1] = {0};
-        for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) a[i] = (i <= m) ? (int64_t)g->alpha_rad[k][i] * 65536 : 0;
-        elevate(a, m);
-        for (int32_t i = 0; i < GAIT_MAX_DEGREE; i++) d1[i] = (a[i + 1] - a[i]) * mm;
-        for (int32_t i = 0; i < GAIT_MAX_DEGREE - 1; i++) d2[i] = (a[i + 2] - 2 * a[i + 1] + a[i]) * mm * (mm - 1);
-        elevate(d1, GAIT_MAX_DEGREE - 1);
-        elevate(d2, GAIT_MAX_DEGREE - 2);
-        for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
-            p->w0_rad[k][i] = psat(rs(a[i], 16u), &bad);
-            /* -M d1 s': (Q.45) -> Q5.26, x s' (Q5.26) = Q.52 -> Q5.26 */
-            const int32_t d1m = psat(rs(d1[i], 19u), &bad);
-            p->w1_rad[k][i] = psat(-mr(d1m, g->ds_dtheta1_per_rad, 26u), &bad);
-            /* -M (M-1) d2 s'^2: (Q.45) -> Q8.23, x s'^2 (Q5.26) = Q.49 -> Q9.22 */
-            const int32_t d2m = psat(rs(d2[i], 22u), &bad);
-            p->w2_rad[k][i] = psat(-mr(d2m, sp2, 27u), &bad);
-        }
-        int32_t *w[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
-        for (int j = 0; j < 3; j++) { /* offset c = floor((max + min) / 2): |w_i - c| < 2^31 */
-            int32_t lo = w[j][0], hi = w[j][0];
-            for (int32_t i = 1; i <= GAIT_MAX_DEGREE; i++) {
-                lo = w[j][i] < lo ? w[j][i] : lo;
-                hi = w[j][i] > hi ? w[j][i] : hi;
-            }
-            const int32_t c = (int32_t)(((int64_t)lo + (int64_t)hi) >> 1);
-            for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) w[j][i] = (int32_t)((int64_t)w[j][i] - c);
-            p->off_q30[k][j] = (int64_t)c * ONE30 + (ONE30 >> 1);
-        }
-    }
-    p->bad = bad != 0;
 }
 
 /* round(a b / 2^32), half up, unsigned: the high word plus the low word's top bit (UMULL and

@@ -75,6 +75,14 @@ void can_mem_far_init(can_mem_far_t *f, const drive_config_t cfg[2])
         drive_init(&f->drv[i], &c);
     }
     f->contact_threshold_m = 1e-3;
+    can_mem_far_set_mount(f, 0, CAN_CFG_DIR_A, 1e-6 * CAN_CFG_ZERO_A_URAD);
+    can_mem_far_set_mount(f, 1, CAN_CFG_DIR_B, 1e-6 * CAN_CFG_ZERO_B_URAD);
+}
+
+void can_mem_far_set_mount(can_mem_far_t *f, int i, int dir, double zero_rad)
+{
+    f->dir[i] = dir < 0 ? -1 : 1;
+    f->zero_rad[i] = zero_rad;
 }
 
 void can_mem_far_measure(const plant_t *p, int i, double *phi_rad, double *dphi_rad_s)
@@ -90,7 +98,7 @@ static void measure_all(can_mem_far_t *f, const plant_t *p)
     for (int i = 0; i < 2; i++) {
         double a, w;
         can_mem_far_measure(p, i, &a, &w);
-        drive_set_measured(&f->drv[i], a, w);
+        drive_set_measured(&f->drv[i], f->dir[i] * (a - f->zero_rad[i]), f->dir[i] * w);
     }
 }
 
@@ -134,7 +142,7 @@ void can_mem_far_torques(can_mem_far_t *f, const plant_t *p, uint64_t now_us, do
 {
     measure_all(f, p);
     for (int i = 0; i < 2; i++) {
-        tau_nm[i] = drive_torque_nm(&f->drv[i], now_us);
+        tau_nm[i] = f->dir[i] * drive_torque_nm(&f->drv[i], now_us);
         drive_step_thermal(&f->drv[i], dt_s);
     }
 }

@@ -59,10 +59,17 @@ typedef struct {
     uint8_t imu_counter;
     double contact_threshold_m;
     uint32_t n_imu;
+    /* mounting (firmware/can_config.h): drive i measures dir (phi_i - zero) and puts
+     * dir t_drive on the joint */
+    int dir[2];
+    double zero_rad[2];
 } can_mem_far_t;
 
-/* cfg NULL: drive_config_default for CAN_CFG_ID_DRIVE_A and _B. */
+/* cfg NULL: drive_config_default for CAN_CFG_ID_DRIVE_A and _B. The mounting from
+ * can_config.h (CAN_CFG_DIR_*, CAN_CFG_ZERO_*_URAD). */
 void can_mem_far_init(can_mem_far_t *f, const drive_config_t cfg[2]);
+/* Another mounting for drive i (dir +1 or -1, |zero| < pi): as it is built into the robot. */
+void can_mem_far_set_mount(can_mem_far_t *f, int i, int dir, double zero_rad);
 /* The joint angle/rate drive i measures (hip angle phi_i, rad, rad/s). */
 void can_mem_far_measure(const plant_t *p, int i, double *phi_rad, double *dphi_rad_s);
 /* One frame from the host at now_us. Returns the index of the drive that replies (and

@@ -1,5 +1,6 @@
 /* test_can_policy.c - the SocketCAN backend's pure logic: validation, stale -> degrade -> safe, latch, re-enable */
 /* SPDX-License-Identifier: MIT */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -164,6 +165,58 @@ static void test_never_heard_drive_goes_safe_after_20ms(void **state)
     assert_int_equal(p.mode, CAN_POLICY_SAFE);
 }
 
+/* The mounting (firmware/can_config.h): phi = dir p_drive + zero wrapped to [-pi, pi), rates
+ * times dir, the torque field dir u. References worked by hand; tolerances one wire LSB
+ * (position 25/65535 rad, rate 100/4095 rad/s, torque 130/4095 N m) plus the q-format roundings. */
+static void test_mounting_direction_and_zero(void **state)
+{
+    (void)state;
+    can_policy_config_t c;
+    can_policy_config_default(&c);
+    assert_int_equal(c.dir[0], 1); /* the defaults are the identity */
+    assert_int_equal(c.zero_rad[1], 0);
+    c.dir[0] = -1;
+    c.zero_rad[0] = FX_Q2_29(3.0); /* leg A: reversed, zero near +pi: phi = -p + 3.0 */
+    c.dir[1] = -1;
+    c.zero_rad[1] = FX_Q2_29(0.3); /* leg B: reversed, phi = -p + 0.3 */
+    can_policy_t p;
+    can_policy_init(&p, &c, 0);
+    assert_true(can_policy_set_motor(&p, true, 0));
+    const double pd[2] = {-0.5, -0.2}, vd[2] = {2.0, -1.5};
+    for (uint8_t i = 0; i < 2; i++) {
+        can_reply_t r = {.drive_id = (uint8_t)(i + 1), .p_rad = FX_Q5_26(pd[i]), .v_rad_s = FX_Q6_25(vd[i]), .temp_c = 30};
+        can_frame8_t f = {.id = CAN_CFG_ID_MASTER, .dlc = 8};
+        can_proto_pack_reply(&CAN_PROTO_JOINT_RANGES[i], &r, f.data);
+        assert_int_equal(can_policy_rx(&p, &f, 100), CAN_PROTO_OK);
+    }
+    can_policy_end_tick(&p, 100);
+    hal_sensors_t s;
+    can_policy_sensors(&p, 1100, 1000, &s);
+    const double pi = 3.14159265358979323846;
+    const double want_phi[2] = {0.5 + 3.0 - 2.0 * pi, 0.2 + 0.3}; /* A: 3.5 rad wraps to -2.7832 */
+    const double want_rate[2] = {-2.0, 1.5};
+    for (int i = 0; i < 2; i++) {
+        assert_true(s.hip[i].valid);
+        assert_true(fabs(ldexp(s.hip[i].angle_rad, -29) - want_phi[i]) <= 25.0 / 65535 + 1e-7);
+        assert_true(fabs(ldexp(s.hip[i].rate_rad_s, -26) - want_rate[i]) <= 100.0 / 4095 + 1e-6);
+    }
+    /* torque: the joint's +10 N m goes out as -10 on both reversed drives; a plain one +10 */
+    can_policy_config_t plain;
+    can_policy_config_default(&plain);
+    can_policy_t q;
+    can_policy_init(&q, &plain, 0);
+    for (unsigned i = 0; i < 2; i++) {
+        can_frame8_t f, g;
+        can_policy_tx_frame(&p, CAN_POLICY_TX_TORQUE, i, FX_Q9_22(10.0), &f);
+        can_policy_tx_frame(&q, CAN_POLICY_TX_TORQUE, i, FX_Q9_22(10.0), &g);
+        can_cmd_t cf, cg;
+        can_proto_unpack_cmd(&CAN_PROTO_JOINT_RANGES[i], f.data, &cf);
+        can_proto_unpack_cmd(&CAN_PROTO_JOINT_RANGES[i], g.data, &cg);
+        assert_true(fabs(ldexp(cf.t_ff_nm, -22) + 10.0) <= 130.0 / 4095 + 1e-6);
+        assert_true(fabs(ldexp(cg.t_ff_nm, -22) - 10.0) <= 130.0 / 4095 + 1e-6);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -174,6 +227,7 @@ int main(void)
         cmocka_unit_test(test_safe_after_20ms_latched_until_reenable),
         cmocka_unit_test(test_fault_code_and_bus_off_go_safe),
         cmocka_unit_test(test_never_heard_drive_goes_safe_after_20ms),
+        cmocka_unit_test(test_mounting_direction_and_zero),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -26,12 +26,17 @@ static void wire_cfg(sim_walk_cfg_t *c, uint32_t steps)
 }
 
 /* The walk: 20 steps with the firmware's torques on the 12-bit lattice at every tick, and the
- * readings the firmware gets = the previous tick's plant through the frames (age one period). */
-static void test_walks_with_quantised_torque_and_late_readings(void **st)
+ * readings the firmware gets = the previous tick's plant through the frames (age one period).
+ * dir/zero: how the drives are mounted (both ends); the firmware's view (hal.h's phi, the
+ * joint torque) must not depend on it. Returns the ticks the 20 steps took. */
+static uint64_t walk_checked(const int dir[2], const double zero_rad[2])
 {
-    (void)st;
     sim_walk_cfg_t c;
     wire_cfg(&c, 20);
+    for (int i = 0; i < 2; i++) {
+        c.sim.wire_dir[i] = dir[i];
+        c.sim.wire_zero_rad[i] = zero_rad[i];
+    }
     sim_walk_t *w = malloc(sizeof *w);
     assert_non_null(w);
     char err[200];
@@ -82,6 +87,41 @@ static void test_walks_with_quantised_torque_and_late_readings(void **st)
     assert_int_equal(tel.state, FW_STATE_WALK);
     assert_int_equal(hal_sim_fault_count(), 0u);
     free(w);
+    return ticks;
+}
+
+static void test_walks_with_quantised_torque_and_late_readings(void **st)
+{
+    (void)st;
+    const int dir[2] = {1, 1};
+    const double zero[2] = {0.0, 0.0};
+    (void)walk_checked(dir, zero);
+}
+
+/* Drives mounted the other way round and zeroed away from phi = 0 (firmware/can_config.h's
+ * mounting, on both ends): walk_checked's per-tick checks of what the firmware reads (phi within
+ * one wire LSB) and what the joints get (the torque lattice) hold for every mounting, and the
+ * walk is the same one. With the zeros moved only, the 20 steps take the same ticks to within 5
+ * (the lattice falls elsewhere). A reversed drive flips the sign of the wire's floor bias (eq
+ * S1 floors both the position and the torque field: the firmware reads phi about half an LSB
+ * high instead of low, the joint gets about half a torque LSB more instead of less): measured,
+ * each reversed drive shortens the 20 steps by 168 of 15018 ticks (1.1 %), so they are held
+ * to within 2 % per reversed drive. */
+static void test_mirrored_and_offset_drives_walk_the_same(void **st)
+{
+    (void)st;
+    const int plain[2] = {1, 1}, rev_a[2] = {-1, 1}, rev_b[2] = {1, -1}, rev_ab[2] = {-1, -1};
+    const double z0[2] = {0.0, 0.0}, z1[2] = {0.25, -0.4}, z2[2] = {-3.0, 2.9};
+    const uint64_t t0 = walk_checked(plain, z0), t_off = walk_checked(plain, z1);
+    const uint64_t t_a = walk_checked(rev_a, z1), t_b = walk_checked(rev_b, z2), t_ab = walk_checked(rev_ab, z0);
+    print_message("wire: 20 steps in %llu ticks (plain), %llu (zeros moved), %llu (A reversed), %llu (B reversed, "
+                  "zeros near pi), %llu (both reversed)\n",
+                  (unsigned long long)t0, (unsigned long long)t_off, (unsigned long long)t_a, (unsigned long long)t_b,
+                  (unsigned long long)t_ab);
+    assert_true(t_off + 5u >= t0 && t_off <= t0 + 5u);
+    assert_true(fabs((double)t_a - (double)t0) <= 0.02 * (double)t0);
+    assert_true(fabs((double)t_b - (double)t0) <= 0.02 * (double)t0);
+    assert_true(fabs((double)t_ab - (double)t0) <= 0.04 * (double)t0);
 }
 
 /* The combinations the wire cannot honour are refused, with a reason. */
@@ -99,6 +139,14 @@ static void test_wire_refuses_what_it_cannot_do(void **st)
     c.imu_noise_rad = 1e-3;
     assert_int_equal(hal_sim_configure(&c), HAL_ERR_ARG);
     c.imu_noise_rad = 0.0;
+    c.wire_dir[1] = 0; /* a mounting direction is +1 or -1 */
+    assert_int_equal(hal_sim_configure(&c), HAL_ERR_ARG);
+    assert_non_null(strstr(hal_sim_error_text(), "direction"));
+    c.wire_dir[1] = -1;
+    c.wire_zero_rad[0] = 3.2; /* outside (-pi, pi) */
+    assert_int_equal(hal_sim_configure(&c), HAL_ERR_ARG);
+    assert_non_null(strstr(hal_sim_error_text(), "zero"));
+    c.wire_zero_rad[0] = 0.0;
     assert_int_equal(hal_sim_configure(&c), HAL_OK);
     assert_int_equal(hal_sim_inject_sensor(HAL_SIM_CH_IMU, HAL_SIM_SENSOR_STALE, 5), HAL_ERR_ARG);
     assert_int_equal(hal_sim_inject_drive_fault(HAL_LEG_A, 7u, 5), HAL_ERR_ARG);
@@ -137,6 +185,7 @@ int main(void)
         cmocka_unit_test(test_wire_refuses_what_it_cannot_do),
         cmocka_unit_test(test_enable_then_torque_through_the_hal),
         cmocka_unit_test(test_walks_with_quantised_torque_and_late_readings),
+        cmocka_unit_test(test_mirrored_and_offset_drives_walk_the_same),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

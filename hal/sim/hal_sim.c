@@ -2,6 +2,8 @@
 /* SPDX-License-Identifier: MIT */
 #include "hal_sim.h"
 
+#include "can_config.h"
+
 #include "hal_sim_wire.h"
 
 #include <errno.h>
@@ -63,6 +65,10 @@ void hal_sim_config_default(hal_sim_config_t *c)
     c->init.stance_leg = HAL_LEG_A;
     c->contact_threshold_m = 0.0; /* closes on touching the ground (docs/simulator.md) */
     c->seed = 1;
+    c->wire_dir[0] = CAN_CFG_DIR_A;
+    c->wire_dir[1] = CAN_CFG_DIR_B;
+    c->wire_zero_rad[0] = 1e-6 * CAN_CFG_ZERO_A_URAD;
+    c->wire_zero_rad[1] = 1e-6 * CAN_CFG_ZERO_B_URAD;
 }
 
 static const char *config_error(const hal_sim_config_t *c)
@@ -83,6 +89,10 @@ static const char *config_error(const hal_sim_config_t *c)
     if (c->can_wire && (c->enc_noise_rad > 0.0 || c->imu_noise_rad > 0.0 || c->imu_rate_noise_rad_s > 0.0 ||
                         c->enc_counts_per_rev > 0))
         return "the CAN wire takes no sensor noise or encoder quantisation (its frames quantise)";
+    for (int i = 0; i < 2; i++) {
+        if (c->wire_dir[i] != 1 && c->wire_dir[i] != -1) return "a drive's mounting direction must be +1 or -1";
+        if (!(fabs(c->wire_zero_rad[i]) < 3.14159265358979)) return "a drive's zero must lie inside (-pi, pi) rad";
+    }
     return NULL;
 }
 
@@ -281,7 +291,10 @@ hal_err_t hal_init(uint32_t tick_period_us)
     S.rng = S.cfg.seed;
     memset(&S.snap, 0, sizeof S.snap);
     sample(0);
-    if (S.cfg.can_wire) hal_sim_wire_init(&S.wire, tick_period_us, 0, NULL);
+    if (S.cfg.can_wire) {
+        hal_sim_wire_init(&S.wire, tick_period_us, 0, NULL);
+        for (int i = 0; i < 2; i++) hal_sim_wire_set_mount(&S.wire, i, S.cfg.wire_dir[i], S.cfg.wire_zero_rad[i]);
+    }
     clock_gettime(CLOCK_MONOTONIC, &S.wall0);
     S.initialised = true;
     return HAL_OK;

@@ -2,6 +2,7 @@
 /* SPDX-License-Identifier: MIT */
 #include "hal_sim_wire.h"
 
+#include <math.h>
 #include <string.h>
 
 void hal_sim_wire_init(hal_sim_wire_t *w, uint32_t period_us, uint64_t now_us, const drive_config_t drive_cfg[2])
@@ -14,6 +15,13 @@ void hal_sim_wire_init(hal_sim_wire_t *w, uint32_t period_us, uint64_t now_us, c
     can_mem_init(&w->to_host);
     can_mem_far_init(&w->far, drive_cfg);
     w->period_us = period_us;
+}
+
+void hal_sim_wire_set_mount(hal_sim_wire_t *w, int i, int dir, double zero_rad)
+{
+    w->pol.cfg.dir[i] = (int8_t)(dir < 0 ? -1 : 1);
+    w->pol.cfg.zero_rad[i] = (q2_29_t)lround(ldexp(zero_rad, 29));
+    can_mem_far_set_mount(&w->far, i, dir, zero_rad);
 }
 
 static void send_tick(hal_sim_wire_t *w)

@@ -49,6 +49,9 @@ typedef struct {
 
 /* Start at now_us (drives at rest, policy OK). drive_cfg NULL: the default drives. */
 void hal_sim_wire_init(hal_sim_wire_t *w, uint32_t period_us, uint64_t now_us, const drive_config_t drive_cfg[2]);
+/* Drive i's mounting, on both sides: the policy's (phi = dir p_drive + zero, q2_29) and the
+ * simulated drive's (it measures dir (phi - zero), puts dir t on the joint). */
+void hal_sim_wire_set_mount(hal_sim_wire_t *w, int i, int dir, double zero_rad);
 /* hal_drives_enable: HAL_ERR_STATE when enabling is refused (policy SAFE). */
 hal_err_t hal_sim_wire_enable(hal_sim_wire_t *w, bool enable, uint64_t now_us);
 /* hal_write_torques: HAL_ERR_STATE while SAFE or disabled; one command per tick. */

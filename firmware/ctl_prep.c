@@ -1,0 +1,92 @@
+/* ctl_prep.c - the fast law's preparation (ctl_prepare): the gait elevated to degree 6, differenced and scaled, model and gain constants in the form a tick uses them */
+/* SPDX-License-Identifier: MIT */
+#include "ctl.h"
+#include "ctl_fast_ops.h"
+
+/* Prep time only (fw_init, fw_set_model_params): the MCU builds compile this file for size
+ * (linker/mcu.mk); ctl_fast.c (docs/controller.md) uses what it leaves in ctl_prep_t. */
+
+/* round(n / d), ties away from zero, d > 0 (prep time only: one 64-bit division) */
+static int64_t div_rnd(int64_t n, int64_t d) { return n >= 0 ? (2 * n + d) / (2 * d) : -((-2 * n + d) / (2 * d)); }
+
+/* Degree elevation of a Bezier curve from degree m to GAIT_MAX_DEGREE, in place (the same
+ * polynomial): a'_i = (i a_{i-1} + (n + 1 - i) a_i) / (n + 1), each step rounded to
+ * nearest. Used on Q.45 points (16 guard bits below Q2.29; |a| < 2^55): each step rounds by
+ * 2^-46, negligible against the int32 weights derived from them. Prep time only. */
+static void elevate(int64_t a[GAIT_MAX_DEGREE + 1], int32_t m)
+{
+    for (int32_t n = m; n < GAIT_MAX_DEGREE; n++) {
+        int64_t prev = a[0];
+        for (int32_t i = 1; i <= n; i++) {
+            const int64_t cur = a[i];
+            a[i] = div_rnd(i * prev + (n + 1 - i) * cur, n + 1);
+            prev = cur;
+        }
+        a[n + 1] = prev;
+    }
+}
+
+/* sat() out of line, for the prep-time code (keeps ctl_prepare small; not per tick) */
+static int32_t __attribute__((noinline)) psat(int64_t x, int *bad) { return sat(x, bad); }
+
+void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *p)
+{
+    static const ctl_prep_t zero = {0};
+    *p = zero;
+    p->model = *model;
+    p->gains = *gains;
+    p->theta1_plus_rad = g->theta1_plus_rad;
+    p->ds_dtheta1_per_rad = g->ds_dtheta1_per_rad;
+    const int32_t m = g->degree;
+    if (m < 3 || m > GAIT_MAX_DEGREE) { p->bad = true; return; }
+    p->degree = m;
+    int bad = 0;
+    p->ng1c = psat(-(int64_t)model->g1c, &bad);
+    p->ng3c = psat(-(int64_t)model->g3c, &bad);
+    p->nef = psat(-(int64_t)model->ef, &bad);
+    p->ncf13 = psat(-(int64_t)model->cf13, &bad);
+    p->np12 = psat(-(int64_t)model->p12, &bad);
+    p->np13 = psat(-(int64_t)model->p13, &bad);
+    p->p0_q54 = (int64_t)model->p0 * ONE30 + (ONE30 >> 1);                         /* |.| < 2^61 */
+    p->a00_q55 = 2 * (int64_t)model->inv_d33 * ((int64_t)1 << 27) + ((int64_t)1 << 26); /* < 2^59 */
+    p->a11_q55 = -2 * (int64_t)model->inv_d22 * ((int64_t)1 << 27) + ((int64_t)1 << 26);
+    p->nkp = psat(-(int64_t)gains->kp_per_s2, &bad);
+    p->nkd8 = psat(-(int64_t)gains->kd_per_s * 8, &bad);
+    const int32_t sp2 = psat(mr(g->ds_dtheta1_per_rad, g->ds_dtheta1_per_rad, 26u), &bad); /* Q5.26 */
+    const int64_t mm = GAIT_MAX_DEGREE;
+    for (int k = 0; k < GAIT_NOUT; k++) {
+        /* a: alpha (Q.45, |a| < 2^47) elevated to degree M = 6; d1: M (a_{i+1} - a_i), the
+         * degree-5 points of b' (< 2^51); d2: M (M - 1) (a_{i+2} - 2 a_{i+1} + a_i), the
+         * degree-4 points of b'' (< 2^54); both elevated to degree 6 so that one basis
+         * serves all three sums (elevation keeps each point inside the hull of the old
+         * ones: the same ranges) */
+        int64_t a[GAIT_MAX_DEGREE + 1], d1[GAIT_MAX_DEGREE + 1] = {0}, d2[GAIT_MAX_DEGREE + 1] = {0};
+        for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) a[i] = (i <= m) ? (int64_t)g->alpha_rad[k][i] * 65536 : 0;
+        elevate(a, m);
+        for (int32_t i = 0; i < GAIT_MAX_DEGREE; i++) d1[i] = (a[i + 1] - a[i]) * mm;
+        for (int32_t i = 0; i < GAIT_MAX_DEGREE - 1; i++) d2[i] = (a[i + 2] - 2 * a[i + 1] + a[i]) * mm * (mm - 1);
+        elevate(d1, GAIT_MAX_DEGREE - 1);
+        elevate(d2, GAIT_MAX_DEGREE - 2);
+        for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
+            p->w0_rad[k][i] = psat(rs(a[i], 16u), &bad);
+            /* -M d1 s': (Q.45) -> Q5.26, x s' (Q5.26) = Q.52 -> Q5.26 */
+            const int32_t d1m = psat(rs(d1[i], 19u), &bad);
+            p->w1_rad[k][i] = psat(-mr(d1m, g->ds_dtheta1_per_rad, 26u), &bad);
+            /* -M (M-1) d2 s'^2: (Q.45) -> Q8.23, x s'^2 (Q5.26) = Q.49 -> Q9.22 */
+            const int32_t d2m = psat(rs(d2[i], 22u), &bad);
+            p->w2_rad[k][i] = psat(-mr(d2m, sp2, 27u), &bad);
+        }
+        int32_t *w[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
+        for (int j = 0; j < 3; j++) { /* offset c = floor((max + min) / 2): |w_i - c| < 2^31 */
+            int32_t lo = w[j][0], hi = w[j][0];
+            for (int32_t i = 1; i <= GAIT_MAX_DEGREE; i++) {
+                lo = w[j][i] < lo ? w[j][i] : lo;
+                hi = w[j][i] > hi ? w[j][i] : hi;
+            }
+            const int32_t c = (int32_t)(((int64_t)lo + (int64_t)hi) >> 1);
+            for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) w[j][i] = (int32_t)((int64_t)w[j][i] - c);
+            p->off_q30[k][j] = (int64_t)c * ONE30 + (ONE30 >> 1);
+        }
+    }
+    p->bad = bad != 0;
+}
