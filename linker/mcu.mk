@@ -65,8 +65,8 @@ $(MCU_BUILD)/rv32/obj/firmware/ctl_fast.o: MCU_OBJ_CFLAGS := -fschedule-insns -f
 # the drive link's protocol and policy (firmware/can_*.c) run once a tick outside fw_step: built
 # for size (-Os: 800 B less flash in the chip's control image, which holds the 16 KiB goal)
 $(foreach v,$(MCU_VARIANTS),$(foreach f,can_policy can_proto can_imu,$(MCU_BUILD)/$(v)/obj/firmware/$(f).o)): MCU_OBJ_CFLAGS := -Os
-# and the law's preparation (firmware/ctl_prep.c: at fw_init and on new model parameters only)
-$(foreach v,$(MCU_VARIANTS),$(MCU_BUILD)/$(v)/obj/firmware/ctl_prep.o): MCU_OBJ_CFLAGS := -Os
+# and the set-up (firmware/ctl_prep.c, fw_init.c: at fw_init and on new model parameters only)
+$(foreach v,$(MCU_VARIANTS),$(foreach f,ctl_prep fw_init,$(MCU_BUILD)/$(v)/obj/firmware/$(f).o)): MCU_OBJ_CFLAGS := -Os
 # likewise the board bring-up and the bus driver under the link (once at reset / once a tick)
 $(foreach v,m4f m4f-hw,$(foreach f,board_stm32f405 bxcan can_bxcan link_can app_loop,$(MCU_BUILD)/$(v)/obj/hal/mcu/$(f).o)): MCU_OBJ_CFLAGS := -Os
 MCU_LDFLAGS := -nostdlib -Wl,--gc-sections -Llinker -Wl,--fatal-warnings
