@@ -13,9 +13,12 @@
 
 static const char USAGE[] =
     "usage: biped-fwcan [options]\n"
-    "  The controller side of the CAN bus: the firmware (firmware/fw.h, GAIT_DEFAULT; FW_CMD_WALK\n"
-    "  as soon as it is IDLE) on the hal/socketcan backend (docs/can.md); or, with --test, a\n"
-    "  test controller that enables the drives and commands constant torques.\n"
+    "  The controller side of the CAN bus: the firmware (firmware/fw.h, GAIT_DEFAULT) on the\n"
+    "  hal/socketcan backend (docs/can.md); or, with --test, a test controller that enables the\n"
+    "  drives and commands constant torques. The firmware walks (FW_CMD_WALK) from --walk-at's\n"
+    "  tick once it is IDLE; without --walk-at: at once with --lockstep (against biped-drives), and\n"
+    "  never on a wall-clock run (real drives: it holds IDLE, zero torque, until told).\n"
+    "  --walk-at T            walk from tick T (0: as soon as IDLE)\n"
     "  --test                 the test controller instead of the firmware\n"
     "  --if NAME              interface (default vcan0)\n"
     "  --lockstep             time advances one tick per exchange (for emulated guests)\n"
@@ -40,7 +43,7 @@ static int bad(const char *opt, const char *val)
 int main(int argc, char **argv)
 {
     hal_socketcan_config_t cfg = {.ifname = "vcan0", .lockstep = false, .lockstep_timeout_ms = 200};
-    long ticks = 100, reenable_at = -1;
+    long ticks = 100, reenable_at = -1, walk_at = -1;
     double tq[2] = {1.5, -1.5};
     int print = 0, test = 0;
     for (int i = 1; i < argc; i++) {
@@ -55,6 +58,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--if")) { cfg.ifname = v; i++; }
         else if (!strcmp(a, "--ticks")) { ticks = strtol(v, &end, 10); if (*end || ticks < 0) return bad(a, v); i++; }
         else if (!strcmp(a, "--reenable-at")) { reenable_at = strtol(v, &end, 10); if (*end || reenable_at < 0) return bad(a, v); i++; }
+        else if (!strcmp(a, "--walk-at")) { walk_at = strtol(v, &end, 10); if (*end || walk_at < 0) return bad(a, v); i++; }
         else if (!strcmp(a, "--lockstep-timeout-ms")) {
             long ms = strtol(v, &end, 10);
             if (*end || ms < 1 || ms > 60000) return bad(a, v);
@@ -68,6 +72,10 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    if (walk_at < 0 && cfg.lockstep) walk_at = 0; /* against biped-drives: walk at once */
+    if (walk_at < 0 && !test)
+        fprintf(stderr, "biped-fwcan: %s: the firmware will hold IDLE (drives on, zero torque) and not walk; "
+                        "pass --walk-at T to walk from tick T\n", cfg.ifname);
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     hal_socketcan_configure(&cfg);
@@ -102,7 +110,8 @@ int main(int argc, char **argv)
             (void)fw_tick(fw);
             fw_telemetry_t tel;
             fw_get_telemetry(fw, &tel);
-            if (tel.state == FW_STATE_IDLE && !walked) walked = fw_command(fw, FW_CMD_WALK) == FW_OK;
+            if (tel.state == FW_STATE_IDLE && !walked && walk_at >= 0 && k >= walk_at)
+                walked = fw_command(fw, FW_CMD_WALK) == FW_OK;
             if (tel.state == FW_STATE_FAULT && fault_tick < 0) fault_tick = k;
             if (tel.state != FW_STATE_FAULT) fault_tick = -1;
         } else {

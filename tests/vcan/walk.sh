@@ -138,6 +138,16 @@ wait $dp; stop_fw
 check "burst 25 ticks: firmware fault, policy safe (no reply), drives at rest" \
     '[ "$(kv fw_fault $T/fw_burst.out)" = sensor_invalid ] && [ "$(kv mode $T/fw_burst.out)" = safe ] && [ "$(kv cause $T/fw_burst.out)" = no ] && grep -q "A{state=REST" $T/burst.err'
 
+# (f) --walk-at: the firmware holds IDLE (zero torque) until the given tick, then walks (a
+# wall-clock run on real drives never walks without it)
+drives walkat --ticks 900
+fwcan fw_walkat --print --walk-at 500
+wait $dp; stop_fw
+F=$T/fw_walkat.out
+walk_t=$(first fw walk $F); idle_t=$(first fw idle $F)
+echo "     walk-at 500: IDLE from tick $idle_t, walking from tick $walk_t"
+check "walk-at: IDLE from the start, walking from tick 500 on" '[ $idle_t -ge 0 ] && [ $idle_t -lt 500 ] && [ $walk_t -ge 500 ] && [ $walk_t -le 502 ]'
+
 # (f) a drive reports a fault code mid-walk.
 dump_start fault
 drives flt --ticks 2500 --fault 2000:2:2
