@@ -265,3 +265,22 @@ q6_25_t can_proto_rate_from_q5_26(q5_26_t v_rad_s)
     int64_t v = v_rad_s;
     return (q6_25_t)((v + (v >= 0 ? 1 : -1)) / 2);
 }
+
+can_proto_err_t can_proto_operator_decode(const can_frame8_t *f, uint8_t *code)
+{
+    if (f->id != CAN_CFG_ID_OPERATOR) return CAN_PROTO_EID; /* also rejects EFF/RTR/ERR flags */
+    if (f->dlc != 2u) return CAN_PROTO_EDLC;
+    const uint8_t c = f->data[0], check = (uint8_t)(c ^ 0xFFu);
+    if (check != f->data[1] || c < CAN_CFG_OP_WALK || c > CAN_CFG_OP_REENABLE) return CAN_PROTO_ECRC;
+    *code = c;
+    return CAN_PROTO_OK;
+}
+
+void can_proto_operator_frame(uint8_t code, can_frame8_t *f)
+{
+    f->id = CAN_CFG_ID_OPERATOR;
+    f->dlc = 2u;
+    for (unsigned i = 0; i < 8u; i++) f->data[i] = 0u;
+    f->data[0] = code;
+    f->data[1] = (uint8_t)(code ^ 0xFFu);
+}

@@ -145,6 +145,13 @@ can_proto_err_t can_proto_check_reply(const can_frame8_t *f, uint32_t master_id,
                                       unsigned n, unsigned *index);
 /* A command as a drive receives it: standard ID drive_id, DLC 8. */
 can_proto_err_t can_proto_check_cmd(const can_frame8_t *f, uint8_t drive_id);
+/* An operator command (can_config.h: standard ID CAN_CFG_ID_OPERATOR, DLC 2, {code, code ^
+ * 0xFF}, code CAN_CFG_OP_WALK .. _REENABLE): CAN_PROTO_OK and *code, CAN_PROTO_EID for another
+ * ID or frame type, CAN_PROTO_EDLC for another length, CAN_PROTO_ECRC for a wrong check byte or
+ * an unknown code. */
+can_proto_err_t can_proto_operator_decode(const can_frame8_t *f, uint8_t *code);
+/* The operator frame for code. */
+void can_proto_operator_frame(uint8_t code, can_frame8_t *f);
 
 /* To hal.h's formats: wrap a wire position to [-pi, pi) in q2_29; saturate a wire rate
  * to q5_26 (|v| >= 32 rad/s saturates); q5_26 -> q6_25 and q2_29 -> q5_26 widen. */

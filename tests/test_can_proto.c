@@ -279,6 +279,42 @@ static void test_imu_crc_check_value_and_round_trip(void **state)
     assert_int_equal(rx.gaps, 0);
 }
 
+/* Operator frames (can_config.h): {code, code ^ 0xFF} on CAN_CFG_ID_OPERATOR, DLC 2, codes 1..3;
+ * everything else is refused with its reason. */
+static void test_operator_frames(void **state)
+{
+    (void)state;
+    for (uint8_t c = CAN_CFG_OP_WALK; c <= CAN_CFG_OP_REENABLE; c++) {
+        can_frame8_t f;
+        can_proto_operator_frame(c, &f);
+        assert_int_equal(f.id, 0x100u);
+        assert_int_equal(f.dlc, 2);
+        assert_int_equal(f.data[1], (uint8_t)~c);
+        uint8_t got = 0;
+        assert_int_equal(can_proto_operator_decode(&f, &got), CAN_PROTO_OK);
+        assert_int_equal(got, c);
+    }
+    can_frame8_t f;
+    uint8_t got = 0;
+    can_proto_operator_frame(CAN_CFG_OP_WALK, &f); /* 100#01FE */
+    f.data[1] = 0xFF;                               /* check byte wrong */
+    assert_int_equal(can_proto_operator_decode(&f, &got), CAN_PROTO_ECRC);
+    can_proto_operator_frame(CAN_CFG_OP_WALK, &f);
+    f.dlc = 8;
+    assert_int_equal(can_proto_operator_decode(&f, &got), CAN_PROTO_EDLC);
+    can_proto_operator_frame(CAN_CFG_OP_WALK, &f);
+    f.id |= CAN_PROTO_FLAG_EFF;
+    assert_int_equal(can_proto_operator_decode(&f, &got), CAN_PROTO_EID);
+    can_proto_operator_frame(CAN_CFG_OP_WALK, &f);
+    f.id = 0x101;
+    assert_int_equal(can_proto_operator_decode(&f, &got), CAN_PROTO_EID);
+    can_proto_operator_frame(0, &f); /* 100#00FF: no such command */
+    assert_int_equal(can_proto_operator_decode(&f, &got), CAN_PROTO_ECRC);
+    can_proto_operator_frame(4, &f);
+    assert_int_equal(can_proto_operator_decode(&f, &got), CAN_PROTO_ECRC);
+    assert_int_equal(got, 0); /* untouched by every refusal */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -292,6 +328,7 @@ int main(void)
         cmocka_unit_test(test_validation_of_replies_and_commands),
         cmocka_unit_test(test_position_wraps_and_rate_saturates),
         cmocka_unit_test(test_imu_crc_check_value_and_round_trip),
+        cmocka_unit_test(test_operator_frames),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -60,14 +60,13 @@ static void send_tick(void)
     s_sent_this_tick = true;
 }
 
-/* An operator frame: DLC 2, {code, code ^ 0xFF}, code 1..3 (can_config.h); anything else is
- * counted and ignored. The newest valid command waits for hal_mcu_take_command. */
+/* An operator frame (can_proto_operator_decode): the newest valid command waits for
+ * hal_mcu_take_command; a malformed one is counted and ignored. */
 static void operator_frame(const can_frame8_t *f)
 {
     s_op_frames++;
-    const uint8_t c = f->data[0];
-    const uint8_t check = (uint8_t)(c ^ 0xFFu);
-    if (f->dlc != 2u || check != f->data[1] || c < CAN_CFG_OP_WALK || c > CAN_CFG_OP_REENABLE) {
+    uint8_t c = 0;
+    if (can_proto_operator_decode(f, &c) != CAN_PROTO_OK) {
         s_op_bad++;
         return;
     }

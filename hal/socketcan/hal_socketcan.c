@@ -28,6 +28,8 @@ static can_policy_t g_pol;
 static bool g_sent_this_tick;
 static q9_22_t g_torque_nm[HAL_NLEGS];
 static can_policy_mode_t g_logged_mode;
+static uint8_t g_op_code; /* a valid operator command not yet taken (0: none) */
+static uint32_t g_op_frames, g_op_bad;
 
 static uint64_t mono_ns(void)
 {
@@ -69,8 +71,9 @@ static hal_err_t open_socket(void)
     const canid_t m = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG; /* standard data frames only */
     /* replies, IMU, and our own command IDs: only another node's frames can arrive with those
      * (a socket does not receive its own frames): a spoofed command, counted */
-    struct can_filter flt[4] = {{.can_id = CAN_CFG_ID_MASTER, .can_mask = m}, {.can_id = CAN_CFG_ID_IMU, .can_mask = m},
-                                {.can_id = CAN_CFG_ID_DRIVE_A, .can_mask = m}, {.can_id = CAN_CFG_ID_DRIVE_B, .can_mask = m}};
+    struct can_filter flt[5] = {{.can_id = CAN_CFG_ID_MASTER, .can_mask = m}, {.can_id = CAN_CFG_ID_IMU, .can_mask = m},
+                                {.can_id = CAN_CFG_ID_DRIVE_A, .can_mask = m}, {.can_id = CAN_CFG_ID_DRIVE_B, .can_mask = m},
+                                {.can_id = CAN_CFG_ID_OPERATOR, .can_mask = m}};
     can_err_mask_t err = CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_RESTARTED;
     int one = 1;
     struct sockaddr_can addr = {.can_family = AF_CAN, .can_ifindex = (int)idx};
@@ -189,6 +192,13 @@ static bool drain(void)
             can_policy_error_frame(&g_pol, f.id & CAN_ERR_MASK);
             continue;
         }
+        if (f.id == CAN_CFG_ID_OPERATOR) { /* the operator's commands: not the policy's */
+            uint8_t c = 0;
+            g_op_frames++;
+            if (can_proto_operator_decode(&f, &c) == CAN_PROTO_OK) g_op_code = c;
+            else g_op_bad++;
+            continue;
+        }
         if (can_policy_rx(&g_pol, &f, t) == CAN_PROTO_OK && (f.id & CAN_SFF_MASK) == CAN_CFG_ID_IMU) imu = true;
     }
     return imu;
@@ -272,6 +282,20 @@ void hal_report_fault(const hal_fault_t *fault)
     if (fault && g_cfg.verbose)
         fprintf(stderr, "hal_socketcan: %s: firmware fault %u at %llu us\n", g_cfg.ifname, (unsigned)fault->code,
                 (unsigned long long)fault->time_us);
+}
+
+bool hal_socketcan_take_command(uint8_t *code)
+{
+    if (g_op_code == 0u) return false;
+    *code = g_op_code;
+    g_op_code = 0u;
+    return true;
+}
+
+void hal_socketcan_operator_counts(uint32_t *frames, uint32_t *bad)
+{
+    *frames = g_op_frames;
+    *bad = g_op_bad;
 }
 
 void hal_socketcan_reenable(void)

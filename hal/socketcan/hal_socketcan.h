@@ -19,6 +19,11 @@ typedef struct {
 void hal_socketcan_configure(const hal_socketcan_config_t *cfg);
 /* The explicit re-enable after a safe state (an operator action). */
 void hal_socketcan_reenable(void);
+/* The newest valid operator command received (CAN ID CAN_CFG_ID_OPERATOR, can_config.h:
+ * CAN_CFG_OP_WALK / _STOP / _REENABLE) and not yet taken; false when there is none. Such frames
+ * never reach the policy; malformed ones are counted and ignored. */
+bool hal_socketcan_take_command(uint8_t *code);
+void hal_socketcan_operator_counts(uint32_t *frames, uint32_t *bad);
 /* The policy state and counters (read-only). */
 const can_policy_t *hal_socketcan_policy(void);
 /* Send exit motor mode to every drive and close the socket. */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "fw.h"
+#include "can_config.h"
 #include "gaits.h"
 #include "hal.h"
 #include "hal_socketcan.h"
@@ -17,7 +18,9 @@ static const char USAGE[] =
     "  hal/socketcan backend (docs/can.md); or, with --test, a test controller that enables the\n"
     "  drives and commands constant torques. The firmware walks (FW_CMD_WALK) from --walk-at's\n"
     "  tick once it is IDLE; without --walk-at: at once with --lockstep (against biped-drives), and\n"
-    "  never on a wall-clock run (real drives: it holds IDLE, zero torque, until told).\n"
+    "  never on a wall-clock run (real drives: it holds IDLE, zero torque, until told). Operator\n"
+    "  frames on the bus (ID 0x100: cansend can0 100#01FE walk, 100#02FD stop, 100#03FC re-enable;\n"
+    "  docs/can.md) command it at any time.\n"
     "  --walk-at T            walk from tick T (0: as soon as IDLE)\n"
     "  --test                 the test controller instead of the firmware\n"
     "  --if NAME              interface (default vcan0)\n"
@@ -96,6 +99,7 @@ int main(int argc, char **argv)
     const q9_22_t t_nm[2] = {(q9_22_t)lrint(ldexp(tq[0], 22)), (q9_22_t)lrint(ldexp(tq[1], 22))};
     long safe_tick = -1, fault_tick = -1;
     bool walked = false;
+    uint32_t op_applied = 0, op_refused = 0;
     for (long k = 0; (ticks == 0 || k < ticks) && !g_stop; k++) {
         hal_err_t we = hal_wait_next_tick();
         if (k == reenable_at) {
@@ -112,6 +116,16 @@ int main(int argc, char **argv)
             fw_get_telemetry(fw, &tel);
             if (tel.state == FW_STATE_IDLE && !walked && walk_at >= 0 && k >= walk_at)
                 walked = fw_command(fw, FW_CMD_WALK) == FW_OK;
+            uint8_t op;
+            if (hal_socketcan_take_command(&op)) { /* the operator's command, as the MCU image's app_loop */
+                fw_err_t oe = FW_ECMD;
+                if (op == CAN_CFG_OP_WALK) oe = fw_command(fw, FW_CMD_WALK);
+                else if (op == CAN_CFG_OP_STOP) oe = fw_command(fw, FW_CMD_STOP);
+                else if (op == CAN_CFG_OP_REENABLE) hal_socketcan_reenable(), oe = fw_command(fw, FW_CMD_REENABLE);
+                if (oe == FW_OK) op_applied++;
+                else op_refused++;
+                fw_get_telemetry(fw, &tel);
+            }
             if (tel.state == FW_STATE_FAULT && fault_tick < 0) fault_tick = k;
             if (tel.state != FW_STATE_FAULT) fault_tick = -1;
         } else {
@@ -141,8 +155,12 @@ int main(int argc, char **argv)
     if (fw) {
         fw_telemetry_t tel;
         fw_get_telemetry(fw, &tel);
-        printf("fwcan: fw_state=%s fw_fault=%s fw_fault_tick=%ld steps=%u\n", fw_state_name(tel.state),
-               fw_fault_name(tel.last_fault_code), fault_tick, (unsigned)tel.stance_swaps);
+        uint32_t opf = 0, opb = 0;
+        hal_socketcan_operator_counts(&opf, &opb);
+        printf("fwcan: fw_state=%s fw_fault=%s fw_fault_tick=%ld steps=%u op_frames=%u op_bad=%u op_applied=%u "
+               "op_refused=%u\n",
+               fw_state_name(tel.state), fw_fault_name(tel.last_fault_code), fault_tick, (unsigned)tel.stance_swaps,
+               (unsigned)opf, (unsigned)opb, (unsigned)op_applied, (unsigned)op_refused);
     }
     const can_policy_t *p = hal_socketcan_policy();
     printf("fwcan: mode=%s cause=%s safe_tick=%ld rx=%u replies=%u imu=%u bad_dlc=%u bad_id=%u bad_drive=%u "

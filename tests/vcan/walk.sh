@@ -148,6 +148,23 @@ walk_t=$(first fw walk $F); idle_t=$(first fw idle $F)
 echo "     walk-at 500: IDLE from tick $idle_t, walking from tick $walk_t"
 check "walk-at: IDLE from the start, walking from tick 500 on" '[ $idle_t -ge 0 ] && [ $idle_t -lt 500 ] && [ $walk_t -ge 500 ] && [ $walk_t -le 502 ]'
 
+# (g) operator frames (ID 0x100): a wrong check byte and a wrong length are counted and ignored;
+# the valid walk frame starts the walk (no --walk-at tick is ever reached here)
+drives op --ticks 4000
+fwcan fw_op --print --walk-at 100000000
+n=0; until grep -q " fw idle " $T/fw_op.out || [ $n -ge 300 ]; do sleep 0.1; n=$((n + 1)); done
+cansend vcan0 100#01FF                 # check byte wrong
+cansend vcan0 100#01FE0000             # DLC 4
+sleep 0.5
+grep -q " fw walk " $T/fw_op.out && early=1 || early=0
+cansend vcan0 100#01FE                 # walk
+wait $dp; stop_fw
+F=$T/fw_op.out
+walk_t=$(first fw walk $F)
+echo "     operator: walking from tick $walk_t; $(grep '^fwcan: fw_state' $F | cut -d' ' -f6-)"
+check "operator: malformed frames ignored (not walking before the valid one), the walk frame starts the walk" \
+    '[ $early = 0 ] && [ $walk_t -gt 0 ] && [ "$(kv op_frames $F)" = 3 ] && [ "$(kv op_bad $F)" = 2 ] && [ "$(kv op_applied $F)" = 1 ] && [ "$(kv bad_id $F)" = 0 ]'
+
 # (f) a drive reports a fault code mid-walk.
 dump_start fault
 drives flt --ticks 2500 --fault 2000:2:2
