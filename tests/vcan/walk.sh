@@ -150,15 +150,17 @@ check "walk-at: IDLE from the start, walking from tick 500 on" '[ $idle_t -ge 0 
 
 # (g) operator frames (ID 0x100): a wrong check byte and a wrong length are counted and ignored;
 # the valid walk frame starts the walk (no --walk-at tick is ever reached here)
-drives op --ticks 4000
-fwcan fw_op --print --walk-at 100000000
-n=0; until grep -q " fw idle " $T/fw_op.out || [ $n -ge 300 ]; do sleep 0.1; n=$((n + 1)); done
+drives op --ticks 100000000
+stdbuf -oL $B/biped-fwcan --lockstep --ticks 0 --print --walk-at 100000000 >"$T/fw_op.out" 2>&1 & fp=$!
+n=0; until grep -q " fw idle " $T/fw_op.out || [ $n -ge 600 ]; do sleep 0.1; n=$((n + 1)); done
 cansend vcan0 100#01FF                 # check byte wrong
 cansend vcan0 100#01FE0000             # DLC 4
-sleep 0.5
+sleep 1
 grep -q " fw walk " $T/fw_op.out && early=1 || early=0
 cansend vcan0 100#01FE                 # walk
-wait $dp; stop_fw
+n=0; until grep -q " fw walk " $T/fw_op.out || [ $n -ge 600 ]; do sleep 0.1; n=$((n + 1)); done
+sleep 0.5
+kill $dp; wait $dp 2>/dev/null; stop_fw
 F=$T/fw_op.out
 walk_t=$(first fw walk $F)
 echo "     operator: walking from tick $walk_t; $(grep '^fwcan: fw_state' $F | cut -d' ' -f6-)"
