@@ -91,8 +91,8 @@ void mcu_board_init(void)
 void mcu_board_drives_off(void)
 {
 #ifndef MCU_EMULATED
-    bxcan_send_exit_motor_mode(BXCAN_DRIVE_ID_A);
-    bxcan_send_exit_motor_mode(BXCAN_DRIVE_ID_B);
+    bxcan_send_exit_motor_mode(CAN_CFG_ID_DRIVE_A);
+    bxcan_send_exit_motor_mode(CAN_CFG_ID_DRIVE_B);
 #endif
 }
 

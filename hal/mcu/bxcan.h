@@ -25,9 +25,6 @@
  * Protocol (IDs, payloads): /work/shared/docs/can-motor-protocol.md.
  */
 
-#define BXCAN_REPLY_ID 0x000u   /* drives reply on the master ID */
-#define BXCAN_DRIVE_ID_A 0x001u /* leg A hip drive */
-#define BXCAN_DRIVE_ID_B 0x002u /* leg B hip drive */
 
 typedef enum {
     BXCAN_OK = 0,

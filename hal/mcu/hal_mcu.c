@@ -114,10 +114,7 @@ hal_err_t hal_write_torques(const q9_22_t torque_nm[HAL_NLEGS])
 
 hal_err_t hal_drives_enable(bool enable)
 {
-    const hal_err_t rc = mcu_link_enable(enable, tick_us(s_seen));
-    if (!enable)
-        mcu_board_drives_off();
-    return rc;
+    return mcu_link_enable(enable, tick_us(s_seen));
 }
 
 void hal_report_fault(const hal_fault_t *fault)

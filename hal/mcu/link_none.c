@@ -1,6 +1,7 @@
 /* link_none.c - hal_mcu.c's data side without a bus: the sensor snapshot an image sets and the torque latch it reads (PIL and emulated images) */
 /* SPDX-License-Identifier: MIT */
 #include "hal_mcu.h"
+#include "mcu_board.h"
 #include "mcu_link.h"
 
 static bool s_enabled;
@@ -59,6 +60,8 @@ hal_err_t mcu_link_enable(bool enable, uint64_t now_us)
     if (!enable) {
         s_torque_nm[HAL_LEG_A] = 0;
         s_torque_nm[HAL_LEG_B] = 0;
+        mcu_board_drives_off(); /* no bus link here: the board's own torque-off (link_can.c's
+                                   policy sends exit motor mode itself, every tick) */
     }
     return HAL_OK;
 }

@@ -3,7 +3,6 @@
 #include "hal_sim.h"
 
 #include "can_config.h"
-
 #include "hal_sim_wire.h"
 
 #include <errno.h>
