@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "fx.h"
+#include "fx_mulh.h"
 #include "testutil.h"
 
 /* The references use the host's 128-bit integers (GCC and Clang on x86-64). */
@@ -331,6 +332,50 @@ static void test_sincos_exact_points_and_null_outputs(void **state)
     fx_sincos(123, NULL, NULL); /* must not crash */
 }
 
+/* fx_mulhr / fx_mlahr / fx_mlshr against 128-bit references of their definitions
+ * (fx_mulh.h: floor((p + 2^31) / 2^32), acc + that, acc + floor((2^31 - p) / 2^32), the
+ * sums modulo 2^32 as SMMULR / SMMLAR / SMMLSR compute them): the ends of int32, exact
+ * ties (p = k 2^32 + 2^31) and random operands. */
+__extension__ typedef __int128 i128_t;
+__extension__ typedef unsigned __int128 u128_t;
+static int32_t ref_floor_div32(i128_t x)
+{
+    i128_t q = x / ((i128_t)1 << 32);
+    if (q * ((i128_t)1 << 32) > x) q--; /* floor for negative x */
+    return (int32_t)(uint32_t)(u128_t)q;
+}
+static void check_mulh(int32_t acc, int32_t a, int32_t b)
+{
+    const i128_t p = (i128_t)a * b, half = (i128_t)1 << 31;
+    assert_int_equal(fx_mulhr(a, b), ref_floor_div32(p + half));
+    assert_int_equal(fx_mlahr(acc, a, b), (int32_t)((uint32_t)acc + (uint32_t)ref_floor_div32(p + half)));
+    assert_int_equal(fx_mlshr(acc, a, b), (int32_t)((uint32_t)acc + (uint32_t)ref_floor_div32(half - p)));
+}
+static void test_mulh_matches_its_definition(void **state)
+{
+    (void)state;
+    const int32_t ends[] = {INT32_MIN, INT32_MIN + 1, -65536, -3, -1, 0, 1, 3, 65536, INT32_MAX - 1, INT32_MAX};
+    const size_t n = sizeof ends / sizeof ends[0];
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++) check_mulh(ends[(i + j) % n], ends[i], ends[j]);
+    /* exact ties: a b = k 2^32 + 2^31 (2^31 = 2^15 2^16) */
+    check_mulh(5, 32768, 65536);         /* p = 2^31: up gives 1, down gives 0 */
+    check_mulh(5, -32768, 65536);        /* p = -2^31: up gives 0, down gives -1 */
+    check_mulh(-7, 3 * 32768, 65536);    /* p = 3 2^31 */
+    check_mulh(-7, -3 * 32768, 65536);
+    assert_int_equal(fx_mulhr(32768, 65536), 1);
+    assert_int_equal(fx_mulhr(-32768, 65536), 0);
+    assert_int_equal(fx_mlshr(0, 32768, 65536), 0);
+    assert_int_equal(fx_mlshr(0, -32768, 65536), 1);
+    srand(4711);
+    for (int k = 0; k < 200000; k++) {
+        const int32_t a = (int32_t)(((uint32_t)rand() << 16) ^ (uint32_t)rand()) >> (k % 17);
+        const int32_t b = (int32_t)(((uint32_t)rand() << 16) ^ (uint32_t)rand());
+        const int32_t c = (int32_t)(((uint32_t)rand() << 16) ^ (uint32_t)rand()) >> (k % 5);
+        check_mulh(c, a, b);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -344,6 +389,7 @@ int main(void)
         cmocka_unit_test(test_sincos_error_within_stated_bound),
         cmocka_unit_test(test_sincos_q2_29_and_difference_within_bound),
         cmocka_unit_test(test_sincos_exact_points_and_null_outputs),
+        cmocka_unit_test(test_mulh_matches_its_definition),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,6 +2,7 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
+#include "fx_mulh.h"
 #include "hal_mcu.h"
 #include "mcu_regs.h"
 #include "semihost.h"
@@ -30,6 +31,37 @@ static uint32_t fpu_probe(uint32_t x)
 }
 #endif
 
+/* fx_mulh.h on this core (SMMULR / SMMLAR / SMMLSR on the M4F, the C elsewhere) against
+ * its definition written with 64-bit arithmetic shifts (floor): 4096 operand triples from
+ * an LCG plus the ends of int32 and exact ties. Returns the failing index + 1, or 0. */
+static uint32_t mulh_check(void)
+{
+    uint32_t x = 12345u;
+    for (uint32_t k = 0; k < 4096u + 6u; k++) {
+        int32_t a, b, c;
+        if (k < 6u) {
+            static const int32_t ea[6] = {INT32_MIN, INT32_MIN, INT32_MAX, 32768, -32768, 3 * 32768};
+            static const int32_t eb[6] = {INT32_MIN, INT32_MAX, INT32_MAX, 65536, 65536, -65536};
+            a = ea[k];
+            b = eb[k];
+            c = (int32_t)k - 3;
+        } else {
+            x = x * 1664525u + 1013904223u;
+            a = (int32_t)x >> (k % 13u);
+            x = x * 1664525u + 1013904223u;
+            b = (int32_t)x;
+            x = x * 1664525u + 1013904223u;
+            c = (int32_t)x >> (k % 3u);
+        }
+        const int64_t p = (int64_t)a * (int64_t)b, h = (int64_t)1 << 31;
+        const int32_t up = (int32_t)((p + h) >> 32), dn = (int32_t)((h - p) >> 32);
+        if (fx_mulhr(a, b) != up || fx_mlahr(c, a, b) != (int32_t)((uint32_t)c + (uint32_t)up) ||
+            fx_mlshr(c, a, b) != (int32_t)((uint32_t)c + (uint32_t)dn))
+            return k + 1u;
+    }
+    return 0u;
+}
+
 #define SELFTEST_TICKS 50u
 #define SELFTEST_PERIOD_US 1000u
 
@@ -44,6 +76,9 @@ int main(void)
     if (fpu_probe(84u) != 42u)
         return fail("FPU result", fpu_probe(84u));
 #endif
+    const uint32_t mk = mulh_check();
+    if (mk != 0u)
+        return fail("fx_mulh.h differs from its definition at operand set", mk - 1u);
     if (hal_init(50u) != HAL_ERR_ARG || hal_init(200000u) != HAL_ERR_ARG)
         return fail("hal_init accepted a period out of 100..100000 us", 0u);
     if (hal_init(SELFTEST_PERIOD_US) != HAL_OK)
