@@ -125,9 +125,10 @@ typedef struct {
     /* model and gain constants in the form a tick uses them (negated, scaled, with the
      * rounding half folded in), so that each is one load into a multiply-accumulate: */
     q9_22_t ng1c, ng3c;                               /* -g1c, -g3c */
-    q4_27_t nef, ncf13;                               /* -ef, -cf13 */
+    int32_t ef_q25, nef_q25;                          /* ef, -ef in Q.25 (rounded) */
+    q4_27_t ncf13;                                    /* -cf13 */
     q7_24_t np12, np13;                               /* -p12, -p13 */
-    int64_t p0_q54;                                   /* p0 2^30 + 2^29 (det D, Q.54, with the half) */
+    int32_t p0_q20;                                   /* p0 in Q.20 (det D's format, rounded) */
     int64_t a00_q55, a11_q55;                         /* (2 inv_d33) 2^27 + 2^26, (-2 inv_d22) 2^27 + 2^26 */
     q16_15_t nkp, nkd8;                               /* -Kp, -8 Kd (raw: Kd < 8192 /s, else bad) */
     bool bad;                                         /* a weight or constant saturated: the law returns ENUMERIC */

@@ -32,6 +32,7 @@
  */
 
 #include "ctl_fast_ops.h"
+#include "fx_mulh.h"
 
 /*
  * 1/x for 0 < x < 2^31: returns R in (2^30, 2^31) and *e with 1/x = R 2^-*e, relative
@@ -53,19 +54,22 @@ static inline int32_t ctl_recip(uint32_t x, unsigned *e)
 void ctl_trig(const q2_29_t q[3], ctl_trig_t *t) { fx_sincos3_q2_29(q, t->sin_q, t->cos_q); }
 
 /* sin and cos of theta1 - theta2 and theta1 - theta3 by the difference identities
- * sin(a - b) = sa cb - ca sb, cos(a - b) = ca cb + sa sb: Q.60, |.| <= 2^61, rounded once
- * to Q1.30 (error <= 2 x 2 x FX_TRIG_MAX_ERR_LSB + 1/2 LSB) */
+ * sin(a - b) = sa cb - ca sb, cos(a - b) = ca cb + sa sb, in Q2.28: each product rounded at
+ * 2^32 (fx_mulh.h: Q1.30 x Q1.30 = Q.60 -> Q.28; one instruction each on the M4F). Error:
+ * two roundings (1/2 LSB each) plus the inputs' (FX_TRIG_MAX_ERR_LSB = 2 LSB of Q1.30 =
+ * 1/2 LSB of Q.28, weighted by |sa| + |ca| <= sqrt 2 and |sb| + |cb| <= sqrt 2): <= 2.5 LSB
+ * of Q.28 (9.3e-9). Range: |.| <= 2^28 + 3 (no wrap in the accumulation). */
 typedef struct {
-    q1_30_t s12, c12, s13, c13;
+    int32_t s12, c12, s13, c13; /* Q2.28 */
 } ctl_diff_t;
 static inline void trig_diff(const ctl_trig_t *t, ctl_diff_t *d)
 {
     const int32_t s1 = t->sin_q[0], c1 = t->cos_q[0], s2 = t->sin_q[1], c2 = t->cos_q[1];
     const int32_t s3 = t->sin_q[2], c3 = t->cos_q[2];
-    d->s12 = (int32_t)rs((int64_t)s1 * c2 - (int64_t)c1 * s2, 30u);
-    d->c12 = (int32_t)rs((int64_t)c1 * c2 + (int64_t)s1 * s2, 30u);
-    d->s13 = (int32_t)rs((int64_t)s1 * c3 - (int64_t)c1 * s3, 30u);
-    d->c13 = (int32_t)rs((int64_t)c1 * c3 + (int64_t)s1 * s3, 30u);
+    d->s12 = fx_mlshr(fx_mulhr(s1, c2), c1, s2);
+    d->c12 = fx_mlahr(fx_mulhr(c1, c2), s1, s2);
+    d->s13 = fx_mlshr(fx_mulhr(s1, c3), c1, s3);
+    d->c13 = fx_mlahr(fx_mulhr(c1, c3), s1, s3);
 }
 
 /* round(a b / 2^32), half up, unsigned: the high word plus the low word's top bit (UMULL and
@@ -208,25 +212,27 @@ static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
 #undef SUM
 }
 
-/* bias = C dq (eq 4, when coriolis) + G (eq 5), Q9.22 N m; each term rounded to Q9.22 and
- * summed in int64 (|term| < 2^37), the row saturated once. */
+/* bias = C dq (eq 4, when coriolis) + G (eq 5), Q9.22 N m, summed in int64 and the row
+ * saturated once. G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 rounded at 2^32 to
+ * Q.20 (fx_mulhr; |.| < 2^29), then x 4 (exact) into Q9.22: 1/2 LSB of Q.20 = 4.8e-7 N m
+ * per entry (negated constants from ctl_prepare). */
 static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const ctl_diff_t *td, const q5_26_t dq[3],
                  int32_t b[3], int *bad)
 {
     const model_fx_params_t *m = &p->model;
-    /* G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 -> Q9.22 (negated constants from ctl_prepare) */
-    int64_t b1 = mr(p->ng1c, t->sin_q[0], 30u), b2 = mr(m->g2c, t->sin_q[1], 30u), b3 = mr(p->ng3c, t->sin_q[2], 30u);
+    int64_t b1 = (int64_t)fx_mulhr(p->ng1c, t->sin_q[0]) * 4, b2 = (int64_t)fx_mulhr(m->g2c, t->sin_q[1]) * 4;
+    int64_t b3 = (int64_t)fx_mulhr(p->ng3c, t->sin_q[2]) * 4;
     if (coriolis) {
-        /* C dq = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2), k = d_c sin (Q6.25).
+        /* C dq = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2), k = d_c sin.
          * dq_i^2: Q5.26 x Q5.26 = Q.52 -> Q11.20 from the high word (|dq| < 32 rad/s, so
-         * dq^2 < 1024 < 2^11: never saturates; rounding 2^-21 (rad/s)^2) */
-        const int32_t w1 = (int32_t)mr(dq[0], dq[0], 32u), w2 = (int32_t)mr(dq[1], dq[1], 32u);
-        const int32_t w3 = (int32_t)mr(dq[2], dq[2], 32u);
-        const int32_t k12 = (int32_t)mr(m->d12c, td->s12, 30u), k13 = (int32_t)mr(m->d13c, td->s13, 30u);
-        /* k dq^2: Q6.25 x Q11.20 = Q.45 (< 2^61) -> Q9.22 */
-        b1 += mr(k13, w3, 23u) - mr(k12, w2, 23u);
-        b2 += mr(k12, w1, 23u);
-        b3 -= mr(k13, w1, 23u);
+         * dq^2 < 1024 < 2^11: never saturates; rounding 2^-21 (rad/s)^2).
+         * k: Q6.25 x Q.30 (the Q2.28 sine x 4, exact) = Q.55 -> Q.23 (|k| < 2^29.1). */
+        const int32_t w1 = fx_mulhr(dq[0], dq[0]), w2 = fx_mulhr(dq[1], dq[1]), w3 = fx_mulhr(dq[2], dq[2]);
+        const int32_t k12 = fx_mulhr(m->d12c, td->s12 * 4), k13 = fx_mulhr(m->d13c, td->s13 * 4);
+        /* k dq^2: Q.23 x Q11.20 = Q.43 (< 2^59.1) -> Q9.22 */
+        b1 += rs(mul(k13, w3) - mul(k12, w2), 21u);
+        b2 += mr(k12, w1, 21u);
+        b3 -= mr(k13, w1, 21u);
     }
     b[0] = sat(b1, bad);
     b[1] = sat(b2, bad);
@@ -270,9 +276,6 @@ static inline int32_t sub_sat(int32_t a, int32_t b, int *bad)
     return r;
 }
 
-/* round(x / 2), half up, in 32 bits: floor(x / 2) plus the dropped bit (no overflow) */
-static inline int32_t half(int32_t x) { return (x >> 1) + (x & 1); }
-
 /* Output k's commands: Lf^2 h = curv - H_k D^-1 bias, v = -Kp y - Kd dy, and w = v - Lf^2 h
  * (returned), all Q8.23, saturating quietly (*clipped). H_k D^-1 bias = g x1 + b_a / D_aa:
  * g (Q5.26) x x1 (Q8.23) = Q.49, plus inv_d (Q4.27) x b_a (Q9.22) = Q.49 (< 2^61 each). */
@@ -303,26 +306,32 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     ctl_diff_t td;
     trig_diff(t, &td);
     bias(p, coriolis, t, &td, dq, be, &bad);
-    /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3): Q.54, each term < 2^61; p0_q54 carries
-     * the rounding half */
-    const int32_t c12sq = (int32_t)mr(td.c12, td.c12, 30u), c13sq = (int32_t)mr(td.c13, td.c13, 30u);
-    const int64_t det54 = p->p0_q54 + mul(p->np12, c12sq) + mul(p->np13, c13sq);
-    const int32_t det = sat(det54 >> 30, &bad); /* Q7.24 */
+    /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3), Q.20: c^2 from the Q2.28 cosines x 4 (Q.30,
+     * exact; |.| <= 2^30 + 12): Q.60 -> Q.28 (fx_mulhr, 1/2 LSB); -p (Q7.24) x c^2 (Q.28) =
+     * Q.52 -> Q.20, accumulated on p0 in Q.20 (ctl_prepare; each term < 2^27: no wrap).
+     * For any q det lies in [p0 - p12 - p13, p0] (default model: [50.8, 97.7], model-notes). */
+    const int32_t c12x = td.c12 * 4, c13x = td.c13 * 4; /* Q.30 */
+    const int32_t c12sq = fx_mulhr(c12x, c12x), c13sq = fx_mulhr(c13x, c13x);
+    const int32_t det = fx_mlahr(fx_mlahr(p->p0_q20, p->np12, c12sq), p->np13, c13sq); /* Q.20 */
     if (det <= 0) return CTL_ENUMERIC;
     unsigned ed = 0;
     const int32_t rd = ctl_recip((uint32_t)det, &ed); /* 1/det_raw = rd 2^-ed */
-    /* cofactor terms, Q4.27 (nk3 = -k3) */
-    const int32_t k2 = (int32_t)mr(mp->cf12, td.c12, 30u), nk3 = (int32_t)mr(p->ncf13, td.c13, 30u);
-    const int32_t e12 = (int32_t)mr(mp->r12, td.c12, 30u), e13 = (int32_t)mr(mp->r13, td.c13, 30u);
-    const int32_t n1 = add_sat(p->nef, nk3, &bad), n2 = sub_sat(nk3, k2, &bad); /* -ef - k3, -k2 - k3 */
-    /* n(bias) = ef b1 + k2 b2 - k3 b3: Q4.27 x Q9.22 = Q.49 (< 2^61.2) -> Q.19 */
-    const int64_t nb49 = mul(mp->ef, be[0]) + mul(k2, be[1]) + mul(nk3, be[2]);
-    const int32_t nb = sat(rs(nb49, 30u), &bad);
-    /* x1 = n / det: Q4.27 n: n R 2^-ed 2^24 -> Q2.29 needs >> (ed - 26); Q.19 nb -> Q8.23: >> (ed - 28) */
-    const int32_t m1 = scale_recip(n1, rd, ed - 26u, &bad), m2 = scale_recip(n2, rd, ed - 26u, &bad);
-    const int32_t mb = scale_recip(nb, rd, ed - 28u, &bad);
-    const int32_t g0 = sub_sat(out->h1_rad[0], half(e13), &bad); /* Q5.26 */
-    const int32_t g1 = add_sat(out->h1_rad[1], half(e12), &bad);
+    /* cofactor terms, Q.25: Q4.27 constant x Q.30 cosine = Q.57 -> Q.25 (|.| < 2^29: the
+     * constants are < 16, model_fx.h), nk3 = -k3 */
+    const int32_t k2 = fx_mulhr(mp->cf12, c12x), nk3 = fx_mulhr(p->ncf13, c13x);
+    const int32_t e12 = fx_mulhr(mp->r12, c12x), e13 = fx_mulhr(mp->r13, c13x);
+    /* -ef - k3, -k2 - k3 (Q.25; |ef|, |cf| < 8 so |.| < 2^29: no overflow) */
+    const int32_t n1 = p->nef_q25 + nk3, n2 = nk3 - k2;
+    /* n(bias) = ef b1 + k2 b2 - k3 b3: Q.25 x Q9.22 = Q.47 (< 2^61) -> Q.19 */
+    const int64_t nb47 = mul(p->ef_q25, be[0]) + mul(k2, be[1]) + mul(nk3, be[2]);
+    const int32_t nb = sat(rs(nb47, 28u), &bad);
+    /* x1 = n / det: n R 2^-ed 2^20 (det Q.20): Q.25 n -> Q2.29 and Q.19 nb -> Q8.23 both
+     * need >> (ed - 24) */
+    const int32_t m1 = scale_recip(n1, rd, ed - 24u, &bad), m2 = scale_recip(n2, rd, ed - 24u, &bad);
+    const int32_t mb = scale_recip(nb, rd, ed - 24u, &bad);
+    /* e (Q.25) x 2: Q5.26 exactly (|e| < 16: fits) */
+    const int32_t g0 = sub_sat(out->h1_rad[0], e13 * 2, &bad); /* Q5.26 */
+    const int32_t g1 = add_sat(out->h1_rad[1], e12 * 2, &bad);
     /* Lg Lf h, Q3.28: Q5.26 x Q2.29 = Q.55 -> >> 27; 1/D33, 1/D22 Q4.27 -> x 2 */
     int32_t(*a)[2] = out->lglfh;
     /* the constants 2 inv_d33, -2 inv_d22 enter at Q.55 with the rounding half (a00_q55,

@@ -43,11 +43,12 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     int bad = 0;
     p->ng1c = psat(-(int64_t)model->g1c, &bad);
     p->ng3c = psat(-(int64_t)model->g3c, &bad);
-    p->nef = psat(-(int64_t)model->ef, &bad);
+    p->ef_q25 = psat(rs(model->ef, 2u), &bad);
+    p->nef_q25 = psat(-rs(model->ef, 2u), &bad);
     p->ncf13 = psat(-(int64_t)model->cf13, &bad);
     p->np12 = psat(-(int64_t)model->p12, &bad);
     p->np13 = psat(-(int64_t)model->p13, &bad);
-    p->p0_q54 = (int64_t)model->p0 * ONE30 + (ONE30 >> 1);                         /* |.| < 2^61 */
+    p->p0_q20 = psat(rs(model->p0, 4u), &bad);
     p->a00_q55 = 2 * (int64_t)model->inv_d33 * ((int64_t)1 << 27) + ((int64_t)1 << 26); /* < 2^59 */
     p->a11_q55 = -2 * (int64_t)model->inv_d22 * ((int64_t)1 << 27) + ((int64_t)1 << 26);
     p->nkp = psat(-(int64_t)gains->kp_per_s2, &bad);
