@@ -230,7 +230,7 @@ static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
         const int32_t w1 = fx_mulhr(dq[0], dq[0]), w2 = fx_mulhr(dq[1], dq[1]), w3 = fx_mulhr(dq[2], dq[2]);
         const int32_t k12 = fx_mulhr(m->d12c, td->s12 * 4), k13 = fx_mulhr(m->d13c, td->s13 * 4);
         /* k dq^2: Q.23 x Q11.20 = Q.43 (< 2^59.1) -> Q9.22 */
-        b1 += rs(mul(k13, w3) - mul(k12, w2), 21u);
+        b1 += rs(mac(mul(k13, w3), -k12, w2), 21u); /* |k12| < 2^30: -k12 fits */
         b2 += mr(k12, w1, 21u);
         b3 -= mr(k13, w1, 21u);
     }
@@ -282,11 +282,11 @@ static inline int32_t sub_sat(int32_t a, int32_t b, int *bad)
 static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_t curv, q5_26_t g, q8_23_t x1,
                               q4_27_t inv_d, q9_22_t b_a, int *clipped)
 {
-    const int64_t l49 = mul(g, x1) + mul(inv_d, b_a);
+    const int64_t l49 = mac(mul(g, x1), inv_d, b_a);
     out->lf2h_rad_s2[k] = sat((int64_t)curv - rs(l49, 26u), clipped);
     /* v = -Kp y - Kd dy: Q16.15 x Q2.29 = Q.44; 8 Kd (Q16.15) x Q5.26 = Q.44; < 2^61 each;
      * -Kp and -8 Kd from ctl_prepare */
-    const int64_t v44 = mul(p->nkp, out->y_rad[k]) + mul(p->nkd8, out->dy_rad_s[k]);
+    const int64_t v44 = mac(mul(p->nkp, out->y_rad[k]), p->nkd8, out->dy_rad_s[k]);
     out->v_rad_s2[k] = sat(rs(v44, 21u), clipped);
     return sub_sat(out->v_rad_s2[k], out->lf2h_rad_s2[k], clipped);
 }
@@ -323,7 +323,7 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     /* -ef - k3, -k2 - k3 (Q.25; |ef|, |cf| < 8 so |.| < 2^29: no overflow) */
     const int32_t n1 = p->nef_q25 + nk3, n2 = nk3 - k2;
     /* n(bias) = ef b1 + k2 b2 - k3 b3: Q.25 x Q9.22 = Q.47 (< 2^61) -> Q.19 */
-    const int64_t nb47 = mul(p->ef_q25, be[0]) + mul(k2, be[1]) + mul(nk3, be[2]);
+    const int64_t nb47 = mac(mac(mul(p->ef_q25, be[0]), k2, be[1]), nk3, be[2]);
     const int32_t nb = sat(rs(nb47, 28u), &bad);
     /* x1 = n / det: n R 2^-ed 2^20 (det Q.20): Q.25 n -> Q2.29 and Q.19 nb -> Q8.23 both
      * need >> (ed - 24) */
@@ -336,10 +336,10 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     int32_t(*a)[2] = out->lglfh;
     /* the constants 2 inv_d33, -2 inv_d22 enter at Q.55 with the rounding half (a00_q55,
      * a11_q55): one rounding per entry, as before */
-    a[0][0] = sat((p->a00_q55 + mul(g0, m1)) >> 27, &bad);
-    a[0][1] = sat((p->a00_q55 + mul(g0, m2)) >> 27, &bad);
+    a[0][0] = sat(mac(p->a00_q55, g0, m1) >> 27, &bad);
+    a[0][1] = sat(mac(p->a00_q55, g0, m2) >> 27, &bad);
     a[1][0] = sat(mr(g1, m1, 27u), &bad);
-    a[1][1] = sat((p->a11_q55 + mul(g1, m2)) >> 27, &bad);
+    a[1][1] = sat(mac(p->a11_q55, g1, m2) >> 27, &bad);
     /* det: Q.56 products -> Q5.26. A difference of two int32 x int32 products never
      * overflows int64: a b <= 2^62 and c d >= -2^62 + 2^31, so |a b - c d| <= 2^63 - 2^31 */
     const int64_t d56 = mul(a[0][0], a[1][1]) - mul(a[0][1], a[1][0]);

@@ -18,21 +18,34 @@
 
 /* round(p / 2^n) (half up), n >= 1 */
 static inline int64_t rs(int64_t p, unsigned n) { return (p + ((int64_t)1 << (n - 1u))) >> n; }
-/* a * b / 2^n rounded, as int64; one SMULL */
-static inline int64_t mr(int32_t a, int32_t b, unsigned n)
+/* a * b as int64 (one SMULL) and acc + a * b (one SMLAL). On Thumb-2 (M3, M4F) as inline
+ * asm: the asm hides the operands' ranges from GCC (no 64x64 widening, see OPAQUE) without
+ * OPAQUE's copy of an operand that is still live (a MOV per product otherwise), and the
+ * accumulation is always the one SMLAL. Elsewhere the C, with OPAQUE. The same values. */
+#if defined(__GNUC__) && defined(__thumb2__)
+static inline int64_t mul(int32_t a, int32_t b)
 {
-    OPAQUE(a); /* see OPAQUE: keeps this one SMULL when GCC knows a range of a or b */
-    OPAQUE(b);
-    return rs((int64_t)a * (int64_t)b, n);
+    int64_t p;
+    __asm__("smull %Q0, %R0, %1, %2" : "=r"(p) : "r"(a), "r"(b));
+    return p;
 }
-
-/* a * b as int64, one SMULL (OPAQUE: see above) */
+static inline int64_t mac(int64_t acc, int32_t a, int32_t b)
+{
+    __asm__("smlal %Q0, %R0, %1, %2" : "+r"(acc) : "r"(a), "r"(b));
+    return acc;
+}
+#else
 static inline int64_t mul(int32_t a, int32_t b)
 {
     OPAQUE(a);
     OPAQUE(b);
     return (int64_t)a * (int64_t)b;
 }
+static inline int64_t mac(int64_t acc, int32_t a, int32_t b) { return acc + mul(a, b); }
+#endif
+
+/* a * b / 2^n rounded, as int64 */
+static inline int64_t mr(int32_t a, int32_t b, unsigned n) { return rs(mul(a, b), n); }
 
 /* x saturated to int32 (*bad set when it does not fit). The fit test compares the high
  * word with the low word's sign (asr, cmp, branch) instead of two 64-bit compares. */
