@@ -134,6 +134,10 @@ typedef struct {
     bool bad;                                         /* a weight or constant saturated: the law returns ENUMERIC */
 } ctl_prep_t;
 
+/* every Bezier weight (before its offset) lies within +-CTL_W_MAX, else ctl_prepare marks
+ * the preparation bad: the margin to int32 covers the basis rounding (ctl_fast.c) */
+#define CTL_W_MAX (INT32_MAX - 1024)
+
 /* sin and cos of theta1..3 (Q1.30, fx_sincos3_q2_29: error <= FX_TRIG_MAX_ERR_LSB); the
  * law forms those of theta1 - theta2 and theta1 - theta3 by the angle-difference
  * identities (error <= 2 x 2 x FX_TRIG_MAX_ERR_LSB + 1/2 LSB). */

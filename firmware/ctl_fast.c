@@ -174,6 +174,31 @@ static inline int64_t ctl_dot(const ctl_prep_t *p, const int32_t basis[7], int k
 }
 #endif
 
+/* a + b and a - b saturated to int32 (*bad set on overflow): the overflow flag of one
+ * 32-bit add instead of an int64 sum and its fit test. On overflow the true sum has a's
+ * sign (add: a, b of the same sign; sub: of opposite signs). */
+static inline int32_t add_sat(int32_t a, int32_t b, int *bad)
+{
+    int32_t r;
+    if (__builtin_expect(__builtin_add_overflow(a, b, &r), 0)) {
+        *bad = 1;
+        return a < 0 ? INT32_MIN : INT32_MAX;
+    }
+    return r;
+}
+static inline int32_t sub_sat(int32_t a, int32_t b, int *bad)
+{
+    int32_t r;
+    if (__builtin_expect(__builtin_sub_overflow(a, b, &r), 0)) {
+        *bad = 1;
+        return a < 0 ? INT32_MIN : INT32_MAX;
+    }
+    return r;
+}
+
+/* the low word of x (x known to fit int32) */
+static inline int32_t lo32(int64_t x) { return (int32_t)(uint32_t)(uint64_t)x; }
+
 /* y, dy, h and the curvature term -b'' (s' dtheta1)^2 (Q8.23) of both outputs at the
  * phase s (the estimator's, fw_est: the same value as ctl_phase). b, h = -b' s' and
  * -b'' s'^2 are all three dot products with the degree-6 basis (ctl_prepare elevated
@@ -199,15 +224,17 @@ static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
 #pragma GCC unroll 2 /* straight-line (GCC and clang): measured 12 instructions fewer a tick on the M3 */
     for (int k = 0; k < 2; k++) {
         const int qa = (k == 0) ? 2 : 1; /* theta3 (torso), theta2 (swing) */
-        const int64_t bk = SUM(k, 0) >> 30, hk = SUM(k, 1) >> 30, ck = SUM(k, 2) >> 30;
-        out->y_rad[k] = sat((int64_t)q[qa] - bk, bad);
-        out->h1_rad[k] = sat(hk, bad);
+        /* each sum >> 30 fits int32: ctl_prepare keeps every weight within +-(2^31 - 2^10)
+         * (CTL_W_MAX), and a sum is a convex combination of them up to the basis error
+         * (sum B_i <= 2^30 + 2^7: at most 2^8 + 1 LSB beyond the weights' hull) */
+        const int32_t bk = lo32(SUM(k, 0) >> 30), hk = lo32(SUM(k, 1) >> 30), ck = lo32(SUM(k, 2) >> 30);
+        out->y_rad[k] = sub_sat(q[qa], bk, bad);
+        out->h1_rad[k] = hk;
         /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52 rounded to Q5.26 (|.| < 2^37), + dq_a;
          * the same value as rounding (h dtheta1 + dq_a 2^26) / 2^26 (an exact multiple of
          * 2^26 adds after the rounding), without the second product */
         out->dy_rad_s[k] = sat(mr(out->h1_rad[k], dq[0], 26u) + dq[qa], &quiet);
-        const int32_t c2 = sat(ck, bad); /* Q9.22 */
-        curv[k] = sat(mr(c2, dq0sq, 22u), &quiet); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
+        curv[k] = sat(mr(ck, dq0sq, 22u), &quiet); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
     }
 #undef SUM
 }
@@ -252,28 +279,6 @@ static inline int32_t scale_recip(int32_t n, int32_t r, unsigned sh, int *bad)
     if (__builtin_expect(sh >= 33u, 1)) return (hi + (1 << (sh - 33u))) >> (sh - 32u);
     if (sh == 32u) return hi + (int32_t)((uint32_t)(uint64_t)p >> 31);
     return sat(rs(p, sh), bad);
-}
-
-/* a + b and a - b saturated to int32 (*bad set on overflow): the overflow flag of one
- * 32-bit add instead of an int64 sum and its fit test. On overflow the true sum has a's
- * sign (add: a, b of the same sign; sub: of opposite signs). */
-static inline int32_t add_sat(int32_t a, int32_t b, int *bad)
-{
-    int32_t r;
-    if (__builtin_expect(__builtin_add_overflow(a, b, &r), 0)) {
-        *bad = 1;
-        return a < 0 ? INT32_MIN : INT32_MAX;
-    }
-    return r;
-}
-static inline int32_t sub_sat(int32_t a, int32_t b, int *bad)
-{
-    int32_t r;
-    if (__builtin_expect(__builtin_sub_overflow(a, b, &r), 0)) {
-        *bad = 1;
-        return a < 0 ? INT32_MIN : INT32_MAX;
-    }
-    return r;
 }
 
 /* Output k's commands: Lf^2 h = curv - H_k D^-1 bias, v = -Kp y - Kd dy, and w = v - Lf^2 h
@@ -355,11 +360,11 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     const int32_t da = out->det_lglfh;
     if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) return CTL_ESINGULAR;
     /* u = A^-1 w by Cramer: numerators Q3.28 x Q8.23 = Q.51 (a difference of two int32
-     * products: no overflow, see det above) -> Q.21 */
+     * products: no overflow, see det above) -> Q.24 */
     const int64_t n0 = mul(a[1][1], w[0]) - mul(a[0][1], w[1]);
     const int64_t nn1 = mul(a[0][0], w[1]) - mul(a[1][0], w[0]);
-    const int32_t u0n = sat(rs(n0, 30u), &bad), u1n = sat(rs(nn1, 30u), &bad);
-    if (bad) { /* |numerator| >= 1024: the exact 64-bit division (never near the gait) */
+    const int32_t u0n = sat(rs(n0, 27u), &bad), u1n = sat(rs(nn1, 27u), &bad);
+    if (bad) { /* |numerator| >= 128 (|u| >= 128 / |det|: beyond any torque limit near the gait): the exact 64-bit division */
         const int64_t den = (int64_t)da * 8; /* Q.51 / (Q.26 x 8) = Q.22 */
         out->u_nm[0] = ctl_div_round_sat(n0, den);
         out->u_nm[1] = ctl_div_round_sat(nn1, den);
@@ -368,10 +373,11 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     unsigned ea = 0;
     const int32_t ra = ctl_recip((uint32_t)(da < 0 ? -da : da), &ea);
     const int32_t rs_a = da < 0 ? -ra : ra; /* 1 / det = rs_a 2^-ea; |rs_a| < 2^31 */
-    /* u = n / det: Q.21 n R 2^-ea 2^26 -> Q9.22: >> (ea - 27); a saturated |u| >= 512 N m
-     * is clipped by ctl_saturate like any other */
+    /* u = n / det: Q.24 n R 2^-ea 2^26 -> Q9.22: >> (ea - 24) (32 or 33 for |det| in
+     * [0.25, 1), the gait's range: the high-word path); a saturated |u| >= 512 N m is
+     * clipped by ctl_saturate like any other */
     int quiet = 0;
-    out->u_nm[0] = scale_recip(u0n, rs_a, ea - 27u, &quiet);
-    out->u_nm[1] = scale_recip(u1n, rs_a, ea - 27u, &quiet);
+    out->u_nm[0] = scale_recip(u0n, rs_a, ea - 24u, &quiet);
+    out->u_nm[1] = scale_recip(u1n, rs_a, ea - 24u, &quiet);
     return CTL_OK;
 }

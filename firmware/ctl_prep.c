@@ -78,6 +78,9 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
             p->w2_rad[k][i] = psat(-mr(d2m, sp2, 27u), &bad);
         }
         int32_t *w[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
+        for (int j = 0; j < 3; j++) /* the margin the law's sums rely on (ctl_fast.c outputs) */
+            for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++)
+                if (w[j][i] > CTL_W_MAX || w[j][i] < -CTL_W_MAX) bad = 1;
         for (int j = 0; j < 3; j++) { /* offset c = floor((max + min) / 2): |w_i - c| < 2^31 */
             int32_t lo = w[j][0], hi = w[j][0];
             for (int32_t i = 1; i <= GAIT_MAX_DEGREE; i++) {
