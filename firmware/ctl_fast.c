@@ -196,8 +196,20 @@ static inline int32_t sub_sat(int32_t a, int32_t b, int *bad)
     return r;
 }
 
-/* the low word of x (x known to fit int32) */
+/* the low word of x (x known to fit int32) and the high word (floor(x / 2^32): always fits) */
 static inline int32_t lo32(int64_t x) { return (int32_t)(uint32_t)(uint64_t)x; }
+static inline int32_t hi32(int64_t x) { return (int32_t)(x >> 32); }
+#define HALF32 ((int64_t)1 << 31) /* the rounding half of a high word */
+
+/* 4 x (Q5.26 -> Q3.28), *bad set when |x| >= 8 (does not fit) */
+static inline int32_t x4_sat(int32_t x, int *bad)
+{
+    if (__builtin_expect(x > (INT32_MAX >> 2) || x < (INT32_MIN >> 2), 0)) {
+        *bad = 1;
+        return x < 0 ? INT32_MIN : INT32_MAX;
+    }
+    return x * 4;
+}
 
 /* y, dy, h and the curvature term -b'' (s' dtheta1)^2 (Q8.23) of both outputs at the
  * phase s (the estimator's, fw_est: the same value as ctl_phase). b, h = -b' s' and
@@ -334,21 +346,23 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
      * need >> (ed - 24) */
     const int32_t m1 = scale_recip(n1, rd, ed - 24u, &bad), m2 = scale_recip(n2, rd, ed - 24u, &bad);
     const int32_t mb = scale_recip(nb, rd, ed - 24u, &bad);
-    /* e (Q.25) x 2: Q5.26 exactly (|e| < 16: fits) */
+    /* g = h - e (Q5.26: e (Q.25) x 2 exactly, |e| < 16), then x 4 into Q3.28: |g| < 8, else
+     * a numeric fault (near the gait |g| < 5) */
     const int32_t g0 = sub_sat(out->h1_rad[0], e13 * 2, &bad); /* Q5.26 */
     const int32_t g1 = add_sat(out->h1_rad[1], e12 * 2, &bad);
-    /* Lg Lf h, Q3.28: Q5.26 x Q2.29 = Q.55 -> >> 27; 1/D33, 1/D22 Q4.27 -> x 2 */
+    const int32_t g0x = x4_sat(g0, &bad), g1x = x4_sat(g1, &bad); /* Q3.28 */
+    /* Lg Lf h, Q6.25: Q3.28 x Q2.29 = Q.57, its high word; the constants 1/D33 and -1/D22
+     * (Q4.27) enter at Q.57 with the rounding half (a00_q57, a11_q57; |.| < 2^61, and
+     * |g m| < 2^62: the sum fits int64). One rounding per entry; every entry fits. */
     int32_t(*a)[2] = out->lglfh;
-    /* the constants 2 inv_d33, -2 inv_d22 enter at Q.55 with the rounding half (a00_q55,
-     * a11_q55): one rounding per entry, as before */
-    a[0][0] = sat(mac(p->a00_q55, g0, m1) >> 27, &bad);
-    a[0][1] = sat(mac(p->a00_q55, g0, m2) >> 27, &bad);
-    a[1][0] = sat(mr(g1, m1, 27u), &bad);
-    a[1][1] = sat(mac(p->a11_q55, g1, m2) >> 27, &bad);
-    /* det: Q.56 products -> Q5.26. A difference of two int32 x int32 products never
+    a[0][0] = hi32(mac(p->a00_q57, g0x, m1));
+    a[0][1] = hi32(mac(p->a00_q57, g0x, m2));
+    a[1][0] = hi32(mac(HALF32, g1x, m1));
+    a[1][1] = hi32(mac(p->a11_q57, g1x, m2));
+    /* det: Q.50 products -> Q5.26. A difference of two int32 x int32 products never
      * overflows int64: a b <= 2^62 and c d >= -2^62 + 2^31, so |a b - c d| <= 2^63 - 2^31 */
-    const int64_t d56 = mul(a[0][0], a[1][1]) - mul(a[0][1], a[1][0]);
-    out->det_lglfh = sat(rs(d56, 30u), &bad);
+    const int64_t d50 = mul(a[0][0], a[1][1]) - mul(a[0][1], a[1][0]);
+    out->det_lglfh = sat(rs(d50, 24u), &bad);
     /* Lf^2 h, v and w are commands, not model intermediates: like ctl_linearise they
      * saturate quietly (the torque limit then clips u); a single stale sample at an impact
      * drives them past Q8.23 and must not be a numeric fault. */
@@ -359,13 +373,13 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     if (bad) return CTL_ENUMERIC;
     const int32_t da = out->det_lglfh;
     if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) return CTL_ESINGULAR;
-    /* u = A^-1 w by Cramer: numerators Q3.28 x Q8.23 = Q.51 (a difference of two int32
+    /* u = A^-1 w by Cramer: numerators Q6.25 x Q8.23 = Q.48 (a difference of two int32
      * products: no overflow, see det above) -> Q.24 */
     const int64_t n0 = mul(a[1][1], w[0]) - mul(a[0][1], w[1]);
     const int64_t nn1 = mul(a[0][0], w[1]) - mul(a[1][0], w[0]);
-    const int32_t u0n = sat(rs(n0, 27u), &bad), u1n = sat(rs(nn1, 27u), &bad);
+    const int32_t u0n = sat(rs(n0, 24u), &bad), u1n = sat(rs(nn1, 24u), &bad);
     if (bad) { /* |numerator| >= 128 (|u| >= 128 / |det|: beyond any torque limit near the gait): the exact 64-bit division */
-        const int64_t den = (int64_t)da * 8; /* Q.51 / (Q.26 x 8) = Q.22 */
+        const int64_t den = (int64_t)da; /* Q.48 / Q.26 = Q.22 */
         out->u_nm[0] = ctl_div_round_sat(n0, den);
         out->u_nm[1] = ctl_div_round_sat(nn1, den);
         return CTL_OK;
