@@ -43,13 +43,14 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     int bad = 0;
     p->ng1c = psat(-(int64_t)model->g1c, &bad);
     p->ng3c = psat(-(int64_t)model->g3c, &bad);
-    p->nef = psat(-(int64_t)model->ef, &bad);
+    p->ef_q25 = psat(rs(model->ef, 2u), &bad);
+    p->nef_q25 = psat(-rs(model->ef, 2u), &bad);
     p->ncf13 = psat(-(int64_t)model->cf13, &bad);
     p->np12 = psat(-(int64_t)model->p12, &bad);
     p->np13 = psat(-(int64_t)model->p13, &bad);
-    p->p0_q54 = (int64_t)model->p0 * ONE30 + (ONE30 >> 1);                         /* |.| < 2^61 */
-    p->a00_q55 = 2 * (int64_t)model->inv_d33 * ((int64_t)1 << 27) + ((int64_t)1 << 26); /* < 2^59 */
-    p->a11_q55 = -2 * (int64_t)model->inv_d22 * ((int64_t)1 << 27) + ((int64_t)1 << 26);
+    p->p0_q20 = psat(rs(model->p0, 4u), &bad);
+    p->a00_q57 = (int64_t)model->inv_d33 * ((int64_t)1 << 30) + ((int64_t)1 << 31); /* Q4.27 -> Q.57: < 2^61 */
+    p->a11_q57 = -(int64_t)model->inv_d22 * ((int64_t)1 << 30) + ((int64_t)1 << 31);
     p->nkp = psat(-(int64_t)gains->kp_per_s2, &bad);
     p->nkd8 = psat(-(int64_t)gains->kd_per_s * 8, &bad);
     const int32_t sp2 = psat(mr(g->ds_dtheta1_per_rad, g->ds_dtheta1_per_rad, 26u), &bad); /* Q5.26 */
@@ -77,6 +78,9 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
             p->w2_rad[k][i] = psat(-mr(d2m, sp2, 27u), &bad);
         }
         int32_t *w[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
+        for (int j = 0; j < 3; j++) /* the margin the law's sums rely on (ctl_fast.c outputs) */
+            for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++)
+                if (w[j][i] > CTL_W_MAX || w[j][i] < -CTL_W_MAX) bad = 1;
         for (int j = 0; j < 3; j++) { /* offset c = floor((max + min) / 2): |w_i - c| < 2^31 */
             int32_t lo = w[j][0], hi = w[j][0];
             for (int32_t i = 1; i <= GAIT_MAX_DEGREE; i++) {
