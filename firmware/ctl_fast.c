@@ -232,7 +232,12 @@ static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
      * saturate quietly like those (a stale rate at an impact sends them past their
      * formats); the model intermediates below still flag a numeric fault. */
     int quiet = 0;
-    const int32_t dq0sq = sat(mr(dq[0], dq[0], 29u), &quiet); /* Q8.23 */
+    /* dtheta1^2, Q8.23: round(dq^2 / 2^29) is fx_mulhr(2 dq, 4 dq) (the same value, one
+     * SMMULR on the M4F) while 4 dq fits, |dtheta1| < 8 rad/s (walking: < 3); beyond, the
+     * 64-bit product (from 16 rad/s on it saturates quietly) */
+    const int32_t dq0 = dq[0];
+    const int32_t dq0sq = __builtin_expect((uint32_t)dq0 + (1u << 29) < (1u << 30), 1) ? fx_mulhr(dq0 * 2, dq0 * 4)
+                                                                                        : sat(mr(dq0, dq0, 29u), &quiet);
 #pragma GCC unroll 2 /* straight-line (GCC and clang): measured 12 instructions fewer a tick on the M3 */
     for (int k = 0; k < 2; k++) {
         const int qa = (k == 0) ? 2 : 1; /* theta3 (torso), theta2 (swing) */
