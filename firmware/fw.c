@@ -6,12 +6,14 @@
 
 #include "fw_supervisor.h"
 
-static void latch_fault(fw_t *fw, uint32_t code, uint64_t now_us)
+/* The fault's time: this tick's now_us, which fw_sup_check_time stored as last_now_us (read
+ * back here, so that fw_step need not keep now_us in registers across the walk step). */
+static void latch_fault(fw_t *fw, uint32_t code)
 {
     fw->tel.state = FW_STATE_FAULT;
     fw->tel.fault_code = code;
     fw->tel.last_fault_code = code;
-    fw->tel.fault_time_us = now_us;
+    fw->tel.fault_time_us = fw->last_now_us;
     fw->fault_reported = false;
     fw->tel.u_nm[0] = 0;
     fw->tel.u_nm[1] = 0;
@@ -28,30 +30,42 @@ SAME_OFFSET(ctl_out_t, dy_rad_s, y_rad, fw_telemetry_t, dy_rad_s, y_rad);
 #define EST_BLOCK (offsetof(fw_est_t, swaps) + sizeof(uint32_t) - offsetof(fw_est_t, stance_leg))
 #define OUT_BLOCK (offsetof(ctl_out_t, dy_rad_s) + 2 * sizeof(q5_26_t) - offsetof(ctl_out_t, y_rad))
 
-/* The estimate and the outputs into the telemetry. On Thumb-2 (M3, M4F) as blocks of four
- * words, one LDM and one STM each (2 instructions instead of 4 loads and 4 stores at
- * fw-relative offsets; GCC does not form them itself): the fields are declared in the same
- * order in fw_est_t / fw_telemetry_t and ctl_out_t (asserted above), and the asm's memory
- * operands tell the compiler exactly what is read and written. Elsewhere (host, RV32) field
- * by field; the same values. */
+/* The estimate and the outputs into the telemetry. On Thumb-2 (M3, M4F) as blocks of words
+ * through LDM / STM: the estimate's nine words (stance_leg, theta1..3, dtheta1..3, s, swaps)
+ * in two pairs with write-back (4 + 5 words, 4 instructions instead of 9 loads and 9 stores
+ * at fw-relative offsets; GCC does not form them itself), the outputs' four words y, dy in
+ * one pair: the fields are declared in the same order in fw_est_t / fw_telemetry_t and
+ * ctl_out_t (asserted above), and the asm's memory operands tell the compiler exactly what
+ * is read and written. Elsewhere (host, RV32) field by field; the same values. */
 #if defined(__GNUC__) && defined(__thumb2__)
 typedef struct {
     int32_t w[4];
 } words4_t;
+typedef struct {
+    int32_t w[9];
+} words9_t;
 static inline void copy4(int32_t *d, const int32_t *s)
 {
-    __asm__("ldmia %[s], {r0, r1, r2, r3}\n\tstmia %[d], {r0, r1, r2, r3}"
+    /* r1-r3, r12: r0 stays free (it holds ctl_law_fast's result across the output copy) */
+    __asm__("ldmia %[s], {r1, r2, r3, r12}\n\tstmia %[d], {r1, r2, r3, r12}"
             : "=m"(*(words4_t *)d)
             : [d] "r"(d), [s] "r"(s), "m"(*(const words4_t *)s)
-            : "r0", "r1", "r2", "r3");
+            : "r1", "r2", "r3", "r12");
 }
 
 static void copy_estimate(fw_t *fw)
 {
-    _Static_assert(EST_BLOCK == 9u * sizeof(int32_t), "estimate block: 4 + 4 + 1 words");
-    copy4(&fw->tel.stance_leg, &fw->est.stance_leg);   /* stance_leg, theta1..3 */
-    copy4(&fw->tel.dq_rad_s[0], &fw->est.dq_rad_s[0]); /* dtheta1..3, s */
-    fw->tel.stance_swaps = fw->est.swaps;
+    _Static_assert(EST_BLOCK == 9u * sizeof(int32_t), "estimate block: 4 + 5 words");
+    words9_t *dm = (words9_t *)(void *)&fw->tel.stance_leg;
+    const words9_t *sm = (const words9_t *)(const void *)&fw->est.stance_leg;
+    int32_t *d = &fw->tel.stance_leg;
+    const int32_t *s = &fw->est.stance_leg;
+    /* stance_leg, theta1..3; then dtheta1..3, s, swaps */
+    __asm__("ldmia %[s]!, {r0, r1, r2, r3}\n\tstmia %[d]!, {r0, r1, r2, r3}\n\t"
+            "ldmia %[s], {r0, r1, r2, r3, r12}\n\tstmia %[d], {r0, r1, r2, r3, r12}"
+            : "=m"(*dm), [d] "+r"(d), [s] "+r"(s)
+            : "m"(*sm)
+            : "r0", "r1", "r2", "r3", "r12");
 }
 
 static void copy_outputs(fw_t *fw, const ctl_out_t *out)
@@ -82,22 +96,27 @@ static void copy_outputs(fw_t *fw, const ctl_out_t *out)
 }
 #endif
 
-/* WALK: estimate, fall check, control law, saturation. Returns a fault code. */
+/* WALK: estimate, fall check, control law, saturation. Returns a fault code; writes both
+ * torques when it returns FW_FAULT_NONE (only then). */
 static uint32_t walk_step(fw_t *fw, const hal_sensors_t *sn, q9_22_t torque_nm[HAL_NLEGS])
 {
-    (void)fw_est_update(&fw->est, &fw->gait, sn, fw->cfg.contact_debounce_ticks, fw->cfg.swap_phase_min);
+    (void)fw_est_update_inline(&fw->est, &fw->gait, sn, &fw->cfg.contact_debounce_ticks, &fw->cfg.swap_phase_min);
     copy_estimate(fw);
     ctl_trig_t trig; /* once per tick: the fall check and the law share it */
     ctl_trig(fw->est.q_rad, &trig);
     uint32_t f = fw_sup_check_fall_cos(&fw->cfg, fw->est.q_rad, trig.cos_q[0]);
     if (f != FW_FAULT_NONE) return f;
     ctl_out_t out;
-    ctl_err_t e = ctl_law_fast(&fw->prep, fw->cfg.controller != FW_CTL_CTC, fw->est.s, fw->est.q_rad, fw->est.dq_rad_s,
-                               &trig, &out);
+    ctl_err_t e = ctl_law_fast(&fw->prep, fw->coriolis, fw->est.s, fw->est.q_rad, fw->est.dq_rad_s, &trig, &out);
     copy_outputs(fw, &out);
-    if (e == CTL_ESINGULAR) return FW_FAULT_SINGULAR;
-    if (e != CTL_OK) return FW_FAULT_NUMERIC;
-    bool sat = ctl_saturate(out.u_nm, fw->cfg.u_max_nm);
+    if (e != CTL_OK) return e == CTL_ESINGULAR ? FW_FAULT_SINGULAR : FW_FAULT_NUMERIC;
+    /* ctl_saturate only when a torque is out of range (it changes nothing and returns false
+     * otherwise): fw_sup_in_sym_range is exact for 0 < u_max < 2^31 (validated: <= 500 N m,
+     * below 512 in Q9.22) */
+    const q9_22_t u_max_nm = fw->cfg.u_max_nm;
+    bool sat = false;
+    if (!(fw_sup_in_sym_range(out.u_nm[0], u_max_nm) && fw_sup_in_sym_range(out.u_nm[1], u_max_nm)))
+        sat = ctl_saturate(out.u_nm, u_max_nm);
     fw->tel.u_nm[0] = out.u_nm[0];
     fw->tel.u_nm[1] = out.u_nm[1];
     f = fw_sup_check_torque(fw, sat);
@@ -110,13 +129,24 @@ static uint32_t walk_step(fw_t *fw, const hal_sensors_t *sn, q9_22_t torque_nm[H
 
 fw_state_t fw_step(fw_t *fw, const hal_sensors_t *sn, uint64_t now_us, q9_22_t torque_nm[HAL_NLEGS])
 {
-    torque_nm[HAL_LEG_A] = 0;
-    torque_nm[HAL_LEG_B] = 0;
-    if (fw->tel.ticks < UINT32_MAX) fw->tel.ticks++;
+    const uint32_t ticks = fw->tel.ticks + 1u; /* saturating: wraps to 0 only from UINT32_MAX */
+    if (ticks != 0u) fw->tel.ticks = ticks;
     uint32_t f_time = fw_sup_check_time(fw, now_us); /* always: keeps the time stamp current */
-    fw_state_t st = fw->tel.state;
+    const fw_state_t st = fw->tel.state;
+    if (st == FW_STATE_WALK) { /* the hot path, tested first */
+        uint32_t f = fw_sup_check_sensors(fw, sn);
+        if (f == FW_FAULT_NONE) f = f_time;
+        if (f == FW_FAULT_NONE) f = walk_step(fw, sn, torque_nm);
+        if (f == FW_FAULT_NONE) return FW_STATE_WALK; /* walk_step wrote both torques */
+        latch_fault(fw, f);
+        torque_nm[HAL_LEG_A] = 0;
+        torque_nm[HAL_LEG_B] = 0;
+        return FW_STATE_FAULT;
+    }
+    torque_nm[HAL_LEG_A] = 0; /* zero torque unless WALK */
+    torque_nm[HAL_LEG_B] = 0;
     if (st == FW_STATE_FAULT) return st;
-    uint32_t f = fw_sup_check_sensors(&fw->cfg, sn);
+    uint32_t f = fw_sup_check_sensors(fw, sn);
     if (f == FW_FAULT_NONE) f = f_time;
     if (st == FW_STATE_INIT) {
         if (f == FW_FAULT_NONE) fw->tel.state = FW_STATE_IDLE; /* first healthy tick */
@@ -131,12 +161,7 @@ fw_state_t fw_step(fw_t *fw, const hal_sensors_t *sn, uint64_t now_us, q9_22_t t
         fw->tel.u_nm[0] = 0;
         fw->tel.u_nm[1] = 0;
     }
-    if (f == FW_FAULT_NONE && st == FW_STATE_WALK) f = walk_step(fw, sn, torque_nm);
-    if (f != FW_FAULT_NONE) {
-        latch_fault(fw, f, now_us);
-        torque_nm[HAL_LEG_A] = 0;
-        torque_nm[HAL_LEG_B] = 0;
-    }
+    if (f != FW_FAULT_NONE) latch_fault(fw, f);
     return fw->tel.state;
 }
 

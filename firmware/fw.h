@@ -104,6 +104,11 @@ typedef struct {
     bool fault_reported;   /* hal_report_fault already called for the latched fault */
     bool drives_on;        /* what fw_tick last told the HAL */
     uint32_t sat_run_ticks; /* consecutive saturated ticks */
+    /* cfg's limits in the form the per-tick checks compare against (fw_init; cfg is
+     * written nowhere else): */
+    uint32_t stale_limit_us; /* stale_limit_ticks * tick_us, saturated at UINT32_MAX */
+    uint32_t step_limit_us;  /* floor(3 tick_us / 2): a longer time stamp step is a deadline miss */
+    bool coriolis;           /* controller != FW_CTL_CTC: ctl_law_fast's coriolis argument */
 } fw_t;
 
 /* The defaults listed in fw_config_t. */

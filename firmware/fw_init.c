@@ -77,6 +77,11 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
     fw->fault_reported = true; /* nothing to report */
     fw->drives_on = false;
     fw->sat_run_ticks = 0;
+    /* the per-tick limits (fw_supervisor.h says why each gives the same decisions) */
+    const uint64_t stale_us = (uint64_t)cfg->stale_limit_ticks * (uint64_t)cfg->tick_us;
+    fw->stale_limit_us = stale_us > UINT32_MAX ? UINT32_MAX : (uint32_t)stale_us;
+    fw->step_limit_us = (uint32_t)((3u * (uint64_t)cfg->tick_us) / 2u);
+    fw->coriolis = cfg->controller != FW_CTL_CTC;
     fw->tel.state = FW_STATE_INIT;
     fw->tel.stance_leg = HAL_LEG_A;
     return FW_OK;

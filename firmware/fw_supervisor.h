@@ -10,41 +10,53 @@
 
 /* The two checks fw_step runs every tick, inline (the calls were a tenth of their cost). */
 
-/* a in [-pi, pi): one unsigned compare (a + pi in [0, 2 pi), 2 pi < 2^32) */
-static inline bool fw_sup_angle_ok(q2_29_t a)
-{
-    return (uint32_t)a + (uint32_t)FX_PI_Q2_29 < 2u * (uint32_t)FX_PI_Q2_29;
-}
+/* a in [-pi, pi): one unsigned compare (fw_estimator.h) */
+static inline bool fw_sup_angle_ok(q2_29_t a) { return fw_est_angle_in_range(a); }
 
 static inline bool fw_sup_channel_ok(const hal_channel_t *c) { return c->valid && fw_sup_angle_ok(c->angle_rad); }
 
-static inline uint32_t fw_sup_max_u32(uint32_t a, uint32_t b) { return a > b ? a : b; }
+/* x in [-lim, lim] as one unsigned compare: x + lim in [0, 2 lim] modulo 2^32. Exact for
+ * 0 < lim < 2^31: in range the sum is 0 .. 2 lim < 2^32; below -lim it is in
+ * [2^31 + lim, 2^32), above lim in (2 lim, 2^31 + lim), both above 2 lim. */
+static inline bool fw_sup_in_sym_range(int32_t x, int32_t lim)
+{
+    return (uint32_t)x + (uint32_t)lim <= 2u * (uint32_t)lim;
+}
 
 /* Valid flags, angle range [-pi, pi), age (stale), drive fault codes. Invalid (any
  * channel, or the contact switches) outranks stale (any channel), which outranks a drive
- * fault. Straight-line: the per-tick cost of a healthy tick. */
-static inline uint32_t fw_sup_check_sensors(const fw_config_t *cfg, const hal_sensors_t *sensors)
+ * fault. The healthy tick's cost: one compare and branch per flag, angle and age.
+ * Stale: age_us > stale_limit_ticks * tick_us, the product formed once (fw_init) as
+ * fw_t.stale_limit_us, saturated at UINT32_MAX: the same decision for every uint32 age
+ * (a product beyond UINT32_MAX is exceeded by no age, nor is UINT32_MAX); the three ages
+ * compared one by one instead of their maximum (max > L exactly when one of them is). */
+static inline uint32_t fw_sup_check_sensors(const fw_t *fw, const hal_sensors_t *sensors)
 {
     const hal_channel_t *a = &sensors->hip[HAL_LEG_A], *b = &sensors->hip[HAL_LEG_B], *p = &sensors->imu_pitch;
-    if (!(fw_sup_channel_ok(a) && fw_sup_channel_ok(b) && fw_sup_channel_ok(p) && sensors->contact_valid))
+    /* the four flags and-ed (one branch), then the angles */
+    if (!(a->valid & b->valid & p->valid & sensors->contact_valid)) return FW_FAULT_SENSOR_INVALID;
+    if (!(fw_sup_angle_ok(a->angle_rad) && fw_sup_angle_ok(b->angle_rad) && fw_sup_angle_ok(p->angle_rad)))
         return FW_FAULT_SENSOR_INVALID;
-    const uint64_t stale_us = (uint64_t)cfg->stale_limit_ticks * (uint64_t)cfg->tick_us;
-    if ((uint64_t)fw_sup_max_u32(fw_sup_max_u32(a->age_us, b->age_us), p->age_us) > stale_us)
-        return FW_FAULT_SENSOR_STALE;
+    const uint32_t stale_us = fw->stale_limit_us;
+    if (a->age_us > stale_us || b->age_us > stale_us || p->age_us > stale_us) return FW_FAULT_SENSOR_STALE;
     if ((sensors->drive_fault[HAL_LEG_A] | sensors->drive_fault[HAL_LEG_B]) != 0u) return FW_FAULT_DRIVE;
     return FW_FAULT_NONE;
 }
 
-/* The missed-tick flag and the time stamp step since the previous call; updates the
- * stored time stamp and clears the flag. */
+/* The missed-tick flag and the time stamp step since the previous call (none at the first
+ * call); updates the stored time stamp and clears the flag. A deadline miss: the time went
+ * back (now_us < last), or 2 (now_us - last) > 3 tick_us, that product in uint64_t (so it
+ * is 2 x the step modulo 2^63 that counts). Made from one 64-bit subtraction: its borrow is
+ * now_us < last; else with x = the step mod 2^63 (its bit 63 cleared), 2 x > 3 tick_us
+ * exactly when x > floor(3 tick_us / 2) = fw_t.step_limit_us (integers: 2 x > T iff
+ * x > floor(T / 2)); tick_us <= 100000 (validated), so that limit fits 32 bits. */
 static inline uint32_t fw_sup_check_time(fw_t *fw, uint64_t now_us)
 {
-    uint32_t f = FW_FAULT_NONE;
-    if (fw->missed_tick) f = FW_FAULT_DEADLINE;
+    uint32_t f = fw->missed_tick ? FW_FAULT_DEADLINE : FW_FAULT_NONE;
     if (fw->have_last_now) {
-        /* more than 1.5 periods since the previous step: a tick was skipped; or time went back */
-        if (now_us < fw->last_now_us) f = FW_FAULT_DEADLINE;
-        else if (2u * (now_us - fw->last_now_us) > 3u * (uint64_t)fw->cfg.tick_us) f = FW_FAULT_DEADLINE;
+        const uint64_t last_us = fw->last_now_us, step_us = now_us - last_us;
+        const uint32_t step_hi = (uint32_t)(step_us >> 32) & 0x7FFFFFFFu; /* bits 32..62 */
+        if (now_us < last_us || step_hi != 0u || (uint32_t)step_us > fw->step_limit_us) f = FW_FAULT_DEADLINE;
     }
     fw->missed_tick = false;
     fw->last_now_us = now_us;
@@ -55,11 +67,12 @@ static inline uint32_t fw_sup_check_time(fw_t *fw, uint64_t now_us)
 /* Torso pitch and hip height (q estimated). */
 uint32_t fw_sup_check_fall(const fw_config_t *cfg, const q2_29_t q_rad[3]);
 /* The same with cos(theta1) (Q1.30) already computed by the caller. Inline (every WALK
- * tick): |theta3| > limit as two compares (0 < limit <= pi, so -limit fits; the same
- * answer as fx_abs, which saturates INT32_MIN). */
+ * tick): |theta3| > limit as one unsigned compare (fw_sup_in_sym_range: 0 < limit <= pi
+ * < 2^31 in Q2.29; the same answer as fx_abs, which saturates INT32_MIN, against the
+ * limit). */
 static inline uint32_t fw_sup_check_fall_cos(const fw_config_t *cfg, const q2_29_t q_rad[3], q1_30_t cos_theta1)
 {
-    if (q_rad[2] > cfg->pitch_limit_rad || q_rad[2] < -cfg->pitch_limit_rad) return FW_FAULT_FALL_PITCH;
+    if (!fw_sup_in_sym_range(q_rad[2], cfg->pitch_limit_rad)) return FW_FAULT_FALL_PITCH;
     /* hip height r cos(theta1) below ratio * r */
     if (cos_theta1 < cfg->hip_height_min_ratio) return FW_FAULT_FALL_HEIGHT;
     return FW_FAULT_NONE;

@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "fw.h"
+#include "ctl.h"
 #include "fw_estimator.h"
 #include "gaits.h"
 
@@ -110,6 +111,53 @@ static void test_debounce_fallback_when_the_stance_switch_stays_closed(void **st
     assert_int_equal(first_swap(0.9, ON, ON, N, 1u), 1);
 }
 
+/* fw_est_update's s (its own phase code: a 32-bit difference and one multiply-accumulate,
+ * the clamps from the high word, the wide fallback) against ctl_phase for the same theta1,
+ * and theta1, theta2 and the rates against their definitions: every Q2.29 value near both
+ * ends of the step and near the thresholds where the rounded s leaves 0 and reaches 1, a
+ * coarse sweep of [-pi, pi), and a gait whose theta1_plus leaves theta1 - theta1_plus
+ * beyond int32 (the wide path) */
+static void expect_phase_of(const gait_fx_t *g, q2_29_t th1)
+{
+    hal_sensors_t sn;
+    memset(&sn, 0, sizeof sn);
+    sn.imu_pitch.angle_rad = th1; /* theta3 = theta1, phi_st = 0: theta1 = theta3 */
+    sn.imu_pitch.rate_rad_s = 12345;
+    sn.hip[HAL_LEG_B].angle_rad = -7; /* theta2 = theta3 + 7 LSB (wrapped) */
+    sn.hip[HAL_LEG_B].rate_rad_s = INT32_MIN;
+    fw_est_t est;
+    fw_est_init(&est, HAL_LEG_A);
+    assert_false(fw_est_update(&est, g, &sn, 2u, FX_ONE_Q1_30));
+    assert_int_equal(est.q_rad[0], th1);
+    assert_int_equal(est.s, ctl_phase(g, th1));
+    assert_int_equal(est.dq_rad_s[0], 12345);
+    assert_int_equal(est.dq_rad_s[1], INT32_MAX); /* saturated */
+    if ((int64_t)th1 + 7 < (int64_t)FX_PI_Q2_29) assert_int_equal(est.q_rad[1], th1 + 7);
+}
+
+static void test_phase_matches_ctl_phase(void **st)
+{
+    (void)st;
+    const gait_fx_t *g = &GAIT_DEFAULT;
+    const int64_t tp = g->theta1_plus_rad, ds = g->ds_dtheta1_per_rad;
+    /* theta1 where the rounded s turns 1 LSB (prod = 2^24) and 1 (prod = 2^55 - 2^24) */
+    const int64_t th_lo = tp + ((int64_t)1 << 24) / ds, th_hi = tp + (((int64_t)1 << 55) - ((int64_t)1 << 24)) / ds;
+    const int64_t centres[] = {tp, th_lo, th_hi, g->theta1_minus_rad};
+    for (size_t c = 0; c < sizeof centres / sizeof centres[0]; c++)
+        for (int64_t d = -3000; d <= 3000; d++) expect_phase_of(g, (q2_29_t)(centres[c] + d));
+    for (int64_t th = -(int64_t)FX_PI_Q2_29; th < (int64_t)FX_PI_Q2_29; th += 99991) expect_phase_of(g, (q2_29_t)th);
+    expect_phase_of(g, (q2_29_t)(-(int64_t)FX_PI_Q2_29));
+    expect_phase_of(g, (q2_29_t)(FX_PI_Q2_29 - 1));
+    /* the wide path: theta1_plus near -4 rad (Q2.29's end) and theta1 up to pi, s = 1 */
+    gait_fx_t w = *g;
+    w.theta1_plus_rad = INT32_MIN + 5;
+    w.theta1_minus_rad = INT32_MIN + 5 + (int32_t)FX_Q2_29(0.4);
+    w.ds_dtheta1_per_rad = FX_Q5_26(2.5);
+    for (int64_t th = -(int64_t)FX_PI_Q2_29; th < (int64_t)FX_PI_Q2_29; th += 49999) expect_phase_of(&w, (q2_29_t)th);
+    w.theta1_plus_rad = INT32_MAX - 5; /* theta1 - theta1_plus below INT32_MIN: s = 0 */
+    for (int64_t th = -(int64_t)FX_PI_Q2_29; th < (int64_t)FX_PI_Q2_29; th += 49999) expect_phase_of(&w, (q2_29_t)th);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -117,6 +165,7 @@ int main(void)
         cmocka_unit_test(test_graze_never_swaps),
         cmocka_unit_test(test_noise_does_not_swap),
         cmocka_unit_test(test_debounce_fallback_when_the_stance_switch_stays_closed),
+        cmocka_unit_test(test_phase_matches_ctl_phase),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

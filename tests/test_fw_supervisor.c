@@ -351,6 +351,88 @@ static void test_time_stamp_jump_is_a_deadline_miss(void **state)
     expect_fault(FW_FAULT_DEADLINE);
 }
 
+/* The deadline and stale decisions at their edges, fw_step called directly: a time stamp
+ * step of floor(1.5 periods) is on time and one microsecond more is late (an odd tick_us,
+ * so that 1.5 periods is not whole), a step back is late, the first call has no step; an
+ * age equal to stale_limit_ticks * tick_us is fresh and one more is stale. Both in IDLE
+ * and in WALK (fw_step runs the checks on two paths). The step's product 2 (now - last)
+ * is formed modulo 2^64, so a jump of exactly 2^63 us reads as on time: kept as it was. */
+static fw_state_t step_at(const hal_sensors_t *sn, uint64_t t_us)
+{
+    q9_22_t tq[2] = {1, 1};
+    fw_state_t st = fw_step(&fw, sn, t_us, tq);
+    if (st != FW_STATE_WALK) {
+        assert_int_equal(tq[0], 0);
+        assert_int_equal(tq[1], 0);
+    }
+    return st;
+}
+
+static uint32_t idle_fault_after(uint32_t tick_us, uint64_t t0_us, int64_t step_us, uint32_t age_us)
+{
+    fw_config_t c = fw_config_default();
+    c.tick_us = tick_us;
+    assert_int_equal(fw_init(&fw, &c, &GAIT_BOOK), FW_OK);
+    double q[3], dq[3];
+    gait_state(0.3, q, dq);
+    hal_sensors_t sn = sensors_for(q, dq, HAL_LEG_A);
+    assert_int_equal(step_at(&sn, t0_us), FW_STATE_IDLE); /* the first call: any time */
+    sn.hip[HAL_LEG_B].age_us = age_us;
+    if (step_at(&sn, t0_us + (uint64_t)step_us) == FW_STATE_IDLE) return FW_FAULT_NONE;
+    return cause();
+}
+
+static void test_deadline_and_stale_limits_at_their_edges(void **state)
+{
+    (void)state;
+    const uint64_t t0 = 123456789u;
+    /* tick 999 us: 1.5 periods = 1498.5 us; stale limit 3 x 999 = 2997 us */
+    assert_int_equal(idle_fault_after(999u, t0, 1498, 0u), FW_FAULT_NONE);
+    assert_int_equal(idle_fault_after(999u, t0, 1499, 0u), FW_FAULT_DEADLINE);
+    assert_int_equal(idle_fault_after(999u, t0, 0, 0u), FW_FAULT_NONE);
+    assert_int_equal(idle_fault_after(999u, t0, -1, 0u), FW_FAULT_DEADLINE);
+    assert_int_equal(idle_fault_after(999u, 0u, 1498, 0u), FW_FAULT_NONE);
+    assert_int_equal(idle_fault_after(999u, UINT64_MAX - 1498u, 1498, 0u), FW_FAULT_NONE);
+    assert_int_equal(idle_fault_after(999u, t0, INT64_MAX, 0u), FW_FAULT_DEADLINE);
+    assert_int_equal(idle_fault_after(999u, t0, INT64_MIN, 0u), FW_FAULT_NONE); /* + 2^63: 2 x step = 0 mod 2^64 */
+    assert_int_equal(idle_fault_after(999u, t0, INT64_MIN + 1498, 0u), FW_FAULT_NONE);
+    assert_int_equal(idle_fault_after(999u, t0, INT64_MIN + 1499, 0u), FW_FAULT_DEADLINE);
+    assert_int_equal(idle_fault_after(999u, t0, 1000, 2997u), FW_FAULT_NONE);
+    assert_int_equal(idle_fault_after(999u, t0, 1000, 2998u), FW_FAULT_SENSOR_STALE);
+    assert_int_equal(idle_fault_after(999u, t0, 1000, UINT32_MAX), FW_FAULT_SENSOR_STALE);
+    /* stale outranks the deadline */
+    assert_int_equal(idle_fault_after(999u, t0, 5000, 2998u), FW_FAULT_SENSOR_STALE);
+    /* tick 100000 us (the largest): 150000 us on time, 150001 late; stale 3e5 */
+    assert_int_equal(idle_fault_after(100000u, t0, 150000, 300000u), FW_FAULT_NONE);
+    assert_int_equal(idle_fault_after(100000u, t0, 150001, 0u), FW_FAULT_DEADLINE);
+    assert_int_equal(idle_fault_after(100000u, t0, 1000, 300001u), FW_FAULT_SENSOR_STALE);
+    /* in WALK (tick 1000 us): 1500 us on time, then 1501 late */
+    (void)setup(NULL);
+    walk_at(0.3);
+    double q[3], dq[3];
+    gait_state(0.3, q, dq);
+    hal_sensors_t sn = sensors_for(q, dq, HAL_LEG_A);
+    assert_int_equal(step_at(&sn, now + 1500u), FW_STATE_WALK);
+    sn.imu_pitch.age_us = 3000u;
+    assert_int_equal(step_at(&sn, now + 3000u), FW_STATE_WALK);
+    assert_int_equal(step_at(&sn, now + 4501u), FW_STATE_FAULT);
+    assert_int_equal(cause(), FW_FAULT_DEADLINE);
+    fw_telemetry_t t;
+    fw_get_telemetry(&fw, &t);
+    assert_int_equal(t.fault_time_us, now + 4501u);
+    (void)setup(NULL);
+    walk_at(0.3);
+    assert_int_equal(step_at(&sn, now + 1000u), FW_STATE_WALK);
+    sn.hip[HAL_LEG_A].age_us = 3001u;
+    assert_int_equal(step_at(&sn, now + 2000u), FW_STATE_FAULT);
+    assert_int_equal(cause(), FW_FAULT_SENSOR_STALE);
+    (void)setup(NULL);
+    walk_at(0.3);
+    sn = sensors_for(q, dq, HAL_LEG_A);
+    assert_int_equal(step_at(&sn, now - 1u), FW_STATE_FAULT);
+    assert_int_equal(cause(), FW_FAULT_DEADLINE);
+}
+
 static void test_long_saturation_faults_after_the_limit(void **state)
 {
     (void)state;
@@ -490,6 +572,7 @@ int main(void)
         cmocka_unit_test_setup(test_fall_height_faults, setup),
         cmocka_unit_test_setup(test_deadline_miss_from_hal_timeout_faults, setup),
         cmocka_unit_test_setup(test_time_stamp_jump_is_a_deadline_miss, setup),
+        cmocka_unit_test_setup(test_deadline_and_stale_limits_at_their_edges, setup),
         cmocka_unit_test_setup(test_long_saturation_faults_after_the_limit, setup),
         cmocka_unit_test_setup(test_singular_decoupling_matrix_faults, setup),
         cmocka_unit_test_setup(test_fault_latches_until_reenable, setup),
