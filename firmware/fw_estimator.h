@@ -46,10 +46,10 @@ int32_t fw_est_pick_stance(const hal_sensors_t *sensors);
 bool fw_est_update(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *sensors,
                    uint32_t debounce_ticks, q1_30_t swap_phase_min);
 
-/* ---- fw_est_update's body, inline: fw_step's WALK path runs it without the call (the
- * call and its argument moves were a fifth of its cost); fw_est_update is the same code
- * out of line. The cold paths (a leg angle that wraps, a phase difference beyond int32)
- * stay out of line in fw_estimator.c. ---- */
+/* ---- fw_est_update's body, inline: fw_step's WALK path runs it without the call (no
+ * argument moves, saved registers or reloads of fw's fields); fw_est_update is the same
+ * code out of line. The cold paths (a leg angle that wraps, a phase difference beyond
+ * int32) stay out of line in fw_estimator.c. ---- */
 
 /* An empty asm that hides a value from the optimiser (no instruction): below, so that the
  * phase product stays one SMULL / SMLAL (GCC 12 otherwise may widen an operand it knows
@@ -89,15 +89,15 @@ static inline int32_t fw_est_sub_sat(int32_t a, int32_t b)
     return d;
 }
 
-
 /*
  * s = ctl_phase(gait, theta1) (ctl_bezier.c), the same value without its two calls:
  * prod = (theta1 - theta1_plus) ds/dtheta1 (Q.55, < 2^63 - 2^32 for any int32 inputs),
  * s = 0 for prod <= 0, else (prod + 2^24) >> 25 clamped at 1 (for prod > 0 the half-up
  * rounding equals ctl_round_shift64's ties-away one). From sum = prod + 2^24 (one SMLAL;
  * no overflow by the bound above) that is: sum in [0, 2^55) (its high word, unsigned,
- * below 2^23): sum >> 25, in [0, 2^30) (for prod <= 0 here, sum <= 2^24: 0, as it must);
- * sum < 0 (so prod < 0): 0; sum >= 2^55 (so prod > 0 and sum >> 25 >= 2^30): 1.
+ * below 2^23): sum >> 25, in [0, 2^30) (a prod <= 0 lands here only with sum <= 2^24,
+ * giving 0, as it must); sum < 0 (so prod < 0): 0; sum >= 2^55 (so prod > 0 and
+ * sum >> 25 >= 2^30): 1.
  */
 static inline q1_30_t fw_est_phase_of_sum(int64_t sum)
 {
