@@ -59,20 +59,21 @@ int32_t fx_recip(int32_t den, unsigned fd, unsigned fr, int *err);
 int32_t fx_wrap_pi_q3_28(int32_t angle_q3_28);
 
 /*
- * sin and cos of an angle in Q3.28 rad (any representable angle; reduced exactly
- * modulo pi/2 first), result in Q1.30 in [-1, 1]. Maximum error FX_TRIG_MAX_ERR_LSB
- * LSB of Q1.30, derived in fx_trig.c and asserted by tests/test_fx.c. NULL outputs of
- * fx_sincos are skipped.
+ * sin and cos of an angle in Q3.28 rad (any representable angle; reduced modulo
+ * pi/256 in 32-bit arithmetic first), result in Q1.30 in [-1, 1]. Maximum error
+ * FX_TRIG_MAX_ERR_LSB LSB of Q1.30, derived in fx_trig.c and asserted by
+ * tests/test_fx.c. NULL outputs of fx_sincos are skipped.
  */
 #define FX_TRIG_MAX_ERR_LSB 2
 int32_t fx_sin(int32_t angle_q3_28);
 int32_t fx_cos(int32_t angle_q3_28);
 void fx_sincos(int32_t angle_q3_28, int32_t *sin_q1_30, int32_t *cos_q1_30);
 /* The same for an angle in Q2.29, and for the difference a - b of two Q2.29 angles
- * (formed exactly in 64 bits, up to 8 rad): same error bound. */
+ * (formed exactly, up to 8 rad): same error bound. */
 void fx_sincos_q2_29(int32_t angle_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30);
 void fx_sincos_diff_q2_29(int32_t a_q2_29, int32_t b_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30);
-/* fx_sincos_q2_29 of angle[i], i = 0..2, into sin[i], cos[i] (bit-identical; no NULLs). */
+/* fx_sincos_q2_29 of angle[i], i = 0..2, into sin[i], cos[i] (bit-identical; no NULLs; the
+ * three arrays must not overlap). */
 void fx_sincos3_q2_29(const int32_t angle_q2_29[3], int32_t sin_q1_30[3], int32_t cos_q1_30[3]);
 
 #endif /* FX_OPS_H */

@@ -1,32 +1,56 @@
-/* fx_trig.c - angle wrapping and sin/cos in fixed point: reduction in 64 bits, quarter-wave table, angle addition */
+/* fx_trig.c - angle wrapping and sin/cos in fixed point: 32-bit reduction by pi/256, quarter-wave table, angle addition */
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
 #include "fx.h"
+#include "fx_mulh.h"
 
 /*
- * Method (no floating point, no division, 32x32->64 multiplies only, one table):
- *  1. j = round(x / h), h = pi/256 (128 steps per quadrant), from a Q3.28 copy of x;
- *     |j| <= 652.
- *  2. d = x - j h in 64 bits with 59 fraction bits (h rounded to 2^-60: <= 652 2^-60
- *     rad), then Q.38 (|d| <= h/2 + 2^-20 < 2^-7, error 2^-39 rad).
- *  3. quadrant (j >> 7) & 3, i = j & 127; from the quarter-wave table T[k] = sin(k h)
- *     (Q1.30, k = 0..128, rounded to nearest: 0.5 LSB), S = T[i], C = T[128 - i] =
- *     cos(i h), and the angle-addition formulas
- *        sin(i h + d) = S + (S (cos d - 1) + C sin d),  cos(i h + d) = C + (C (cos d - 1) - S sin d)
- *     with cos d - 1 = -d^2/2 (dropped d^4/24 < 6e-11 = 0.07 LSB) and sin d = d - d^3/6
- *     (dropped d^5/120 < 1e-13), the corrections summed with 68 fraction bits and rounded
- *     once.
- *  4. the quadrant picks (+-sin, +-cos).
+ * Method (no floating point, no division, no table but SIN_TAB; every multiply a 32x32
+ * one: the reduction's MLS, the rest fx_mulh.h's rounded high words, one SMMULR / SMMLAR /
+ * SMMLSR each on the M4F), for x = X 2^-29 rad, h = pi/256 (128 steps per quadrant):
+ *  1. j, an integer near x/h: for a Q2.29 angle a (X = a) j = mulhr(a, 652), i.e.
+ *     round(a 652 / 2^32), one instruction; 652 = 2^11/pi (1 + 1.6e-4), so |x/h - j| <=
+ *     0.5 + 326 * 1.6e-4 = 0.5507 and |j| <= 326. For Q3.28 angles and differences (X up
+ *     to 33 bits) j = round(x/h) to within 2^-18 from X's Q3.28 copy (|j| <= 652).
+ *  2. d = x - j h, |d| <= 0.5507 h = 0.006758 rad, as D38 = X 2^9 + 32 - j H (mod 2^32)
+ *     with H = floor(h 2^38) = floor(pi 2^30): one shift-add and one MLS. |D38| < 1.86e9
+ *     < 2^31, so the wrapped difference is exact: D38 = (d + j e) 2^38 + 32 with
+ *     e = (h 2^38 - H) 2^-38 = 0.1305 2^-38 rad (H's truncation, times j).
+ *     D32 = D38 >> 6 = d in Q0.32 rounded (the +32), D31 = D38 >> 7 (d/2 in Q0.32),
+ *     D3 = mulhr(D32, 2^32/3) (d/3 in Q0.32).
+ *  3. the table T[k] = sin(k h), Q1.30, k = 0..128, gives for i = j mod 128 (S, C) =
+ *     (T[i], T[128 - i]) = (sin i h, cos i h); the quadrant q = (j >> 7) & 3 rotates that
+ *     pair to (sin j h, cos j h) = (S, C), (C, -S), (-S, -C), (-C, S) before the
+ *     polynomial, so its results are the outputs. Then, Horner in d (angle addition with
+ *     cos d = 1 - d^2/2, sin d = d - d^3/6):
+ *        sin(j h + d) = S + d (C - (d/2) (S + (d/3) C))
+ *        cos(j h + d) = C - d (S + (d/2) (C - (d/3) S))
+ *     U = S + C D3 (resp. C - S D3) and V = C - D31 U (resp. S + D31 U) in Q1.30, the
+ *     result S + D32 V (resp. C - D32 V) rounded once to Q1.30 by the last SMMLAR /
+ *     SMMLSR. Ranges: |U|, |V| <= 2^30 (1 + |d|) < 2^31, so no accumulation wraps.
  *
- * Error bound (stated, and asserted by tests/test_fx.c against long double sinl/cosl
- * over 10^6 angles spanning all of Q3.28): |error| <= FX_TRIG_MAX_ERR_LSB = 2 LSB of
- * Q1.30 (1.86e-9). Budget: table entry 0.5 LSB, final rounding 0.5 LSB, dropped terms
- * 0.07, d's rounding and the correction's products < 0.02; total < 1.1 LSB. The measured
- * maximum is printed by the test. Outputs lie in [-2^30, 2^30]; nothing saturates.
+ * Error bound, in LSB of Q1.30 (2^-30 = 9.3e-10), each term stated:
+ *   table entries (nearest, max 0.486 measured by the generator) times |cos d| + |sin d|:  <= 0.490
+ *   the final rounding (last SMMLAR / SMMLSR):                                       <= 0.5
+ *   D32's rounding (<= 2^-33 rad) times |V| <= 1.0034:                                <= 0.126
+ *   H's truncation j e (|j| <= 326 for Q2.29, 652 for Q3.28 / differences), times |V|: <= 0.167 / 0.334
+ *   dropped terms: S (cos d - 1 + d^2/2) <= d^4/24 and C (sin d - d + d^3/6) <= d^5/120
+ *     (|d| <= 0.5507 h for Q2.29, 0.5 h + 2^-18 h otherwise):                         <= 0.094 / 0.064
+ *   U's and V's roundings (0.5 LSB each), D3's (2^-33 rad) and D31's floor (< 2^-32 rad
+ *     times |U|), all multiplied by at least one factor d:                           <= 0.005
+ *   total: <= 1.39 (fx_sincos_q2_29, fx_sincos3_q2_29), <= 1.52 (fx_sincos, fx_sin,
+ *   fx_cos, fx_sincos_diff_q2_29); stated FX_TRIG_MAX_ERR_LSB = 2, asserted by
+ *   tests/test_fx.c against long double sinl/cosl (10^6 Q3.28 angles, and the Q2.29 and
+ *   difference entry points), which prints the measured maxima.
+ * Outputs lie in [-2^30, 2^30] without saturation: for i != 0, |sin|, |cos| <= cos(0.449 h)
+ * = 1 - 1.5e-5, far inside; for i = 0 one of the rotated (S, C) is 0 and the other +-2^30,
+ * and the correction it receives (-D32 V with V of D31's sign, resp. +D32 V with V of
+ * the opposite sign, D31 and D32 of one sign) points towards zero, with the roundings of
+ * SMMLAR (ties up) / SMMLSR (ties down) keeping a zero product at zero.
  */
 
-/* sin(k pi / 256) in Q1.30, k = 0..128 (rounded to nearest from the double sin). */
+/* sin(k pi / 256) in Q1.30, k = 0..128 (rounded to nearest: |error| <= 0.486 LSB). */
 static const int32_t SIN_TAB[129] = {
     0, 13176464, 26350943, 39521455, 52686014, 65842639, 78989349, 92124163,
     105245103, 118350194, 131437462, 144504935, 157550647, 170572633, 183568930, 196537583,
@@ -47,24 +71,13 @@ static const int32_t SIN_TAB[129] = {
     1073741824,
 };
 
-#define H_Q59 INT64_C(7074237752028440)          /* pi/256 * 2^59 = 7074237752028440.28 */
-#define H_HI29 6588397u                           /* H_Q59 = H_HI29 2^30 + H_LO30 exactly */
-#define H_LO30 ((int32_t)340012312)               /* < 2^30 */
-#define INV_H_Q24 ((int32_t)1367130551)          /* 256/pi * 2^24 (int32: one SMULL) */
-#define TWO_PI_Q29 INT64_C(3373259426)           /* 2 pi * 2^29 = 3373259426.13 */
-
-/* round(p / 2^s) (arithmetic >> as in fx.c), ties toward +inf: the internal roundings of the core (a tie moves the
- * result by half an LSB of an intermediate at most, inside the budget below); s >= 1. */
-static inline int64_t rhu(int64_t p, unsigned s) { return (p + ((int64_t)1 << (s - 1u))) >> s; }
-
-/* rhu(p, s) known to fit an int32, taken as the low word through uint32_t: a plain int32
- * for the next SMULL (from "(int32_t)(p >> s)" GCC 12 derives a wider operand and emits
- * umull + mla: the 64x64 pitfall) */
-static inline int32_t rhu32(int64_t p, unsigned s) { return (int32_t)(uint32_t)((uint64_t)rhu(p, s)); }
-
-/* An empty asm that hides a value's range from the optimiser (no instruction): GCC 12
- * knows d^2 >= 0 and then multiplies by it with umull + mla instead of one smull. */
+#define KJ_Q2_29 ((int32_t)652)            /* 2^11 / pi = 651.899 rounded: j = mulhr(a, 652) */
+#define KJ_Q3_28 ((int32_t)683565276)      /* 2^31 / pi = 683565275.576 rounded */
+#define H_Q38 3373259426u                  /* h 2^38 = pi 2^30 = 3373259426.1305 (rounded down) */
+#define THIRD_Q32 ((int32_t)1431655765)    /* 1/3 in Q0.32: 2^32 / 3 = 1431655765.33 */
+/* An empty asm that hides a value from the optimiser (no instruction). */
 #define OPAQUE(x) __asm__("" : "+r"(x))
+#define TWO_PI_Q29 INT64_C(3373259426)     /* 2 pi * 2^29 = 3373259426.13 */
 
 /*
  * Scaling and overflow: Q3.28 in, Q2.29 out in [-pi, pi). The input is doubled (exact)
@@ -80,92 +93,121 @@ int32_t fx_wrap_pi_q3_28(int32_t angle_q3_28)
     return (int32_t)a;
 }
 
-/*
- * The shared core, for an angle x = X 2^-29 rad (X an integer, |X| < 2^32: |x| < 8 rad),
- * given as X's low word x_lo and x_q28 = floor(X / 2), its Q3.28 copy (error < 2^-28 rad,
- * i.e. < 3e-7 of a step), from which j: so |d| <= h/2 + 2^-20. The callers form both
- * (for a Q2.29 angle a: X = a).
- */
-static inline __attribute__((always_inline)) void sincos_core(uint32_t x_lo, int32_t x_q28, int32_t *sin_q1_30,
-                                                               int32_t *cos_q1_30)
+/* fx_mlshr(acc, a, b), given na = -a: one SMMLSR on the M4F; elsewhere the same value as
+ * fx_mlahr(acc, -a, b) (acc + floor((2^31 - a b) / 2^32) both), which is cheaper there in C
+ * (fx_mlshr's C form needs a compare for its tie) */
+static inline __attribute__((always_inline)) int32_t mlshr_n(int32_t acc, int32_t a, int32_t na, int32_t b)
 {
-    const int32_t j = rhu32((int64_t)x_q28 * (int64_t)INV_H_Q24, 52u); /* |j| <= 652 */
-    /* d = x - j h in Q.59, exactly: X 2^30 - j H_Q59 = (X - j H_HI29) 2^30 - j H_LO30. The
-     * first factor r is |x - j h| 2^29 + |j| (H_HI29 - h 2^29) < 2^22, so it is exact in
-     * 32-bit wrapping arithmetic whatever X's high word; then one SMULL for j H_LO30 and
-     * no 64x64 multiply (the earlier j * H_Q59 was umull + 2 mla). */
-    int32_t r = (int32_t)(x_lo - (uint32_t)j * H_HI29), jj = j;
-    OPAQUE(r);
-    OPAQUE(jj);
-    const int64_t d_q59 = (int64_t)r * INT64_C(1073741824) - (int64_t)jj * H_LO30;
-    const int32_t d = rhu32(d_q59, 21u);             /* Q.38, |d| < 2^31 */
+#ifdef FX_MULH_ASM
+    (void)na;
+    return fx_mlshr(acc, a, b);
+#else
+    (void)a;
+    return fx_mlahr(acc, na, b);
+#endif
+}
+
+/*
+ * The shared core, for an angle x = X 2^-29 rad (|X| < 2^32) given as X's low word x_lo
+ * and j (|x/h - j| <= 0.551, |j| <= 652; the callers form it). Only X mod 2^23 enters
+ * D38 (the wrapping above), so x_lo is enough. h38 = H_Q38, third = THIRD_Q32,
+ * bias = 32: parameters so that the three-angle caller can hold them in registers.
+ * Formats as at the top of the file.
+ */
+static inline __attribute__((always_inline)) void sincos_core(uint32_t x_lo, int32_t j, uint32_t h38, int32_t third,
+                                                               uint32_t bias, int32_t *sin_q1_30, int32_t *cos_q1_30)
+{
+    int32_t d38 = (int32_t)((x_lo << 9) + bias - (uint32_t)j * h38);
     const uint32_t i = (uint32_t)j & 127u;
-    const int32_t sv = SIN_TAB[i], cv = SIN_TAB[128u - i];
-    int32_t d2 = rhu32((int64_t)d * (int64_t)d, 38u);                  /* d^2, Q.38, < 2^24 */
-    OPAQUE(d2);
-    int32_t d3 = rhu32((int64_t)d * (int64_t)d2, 38u);                 /* d^3, Q.38, < 2^17 */
-    OPAQUE(d3);
-    const int32_t sd = d - (int32_t)rhu((int64_t)d3 * 715827883, 32u); /* sin d (1/6 = 715827883 2^-32) */
-    const int32_t cm = -(d2 >> 1);                                     /* cos d - 1 (the halving floors: < 2^-38) */
-    /* Q1.30 x Q.38 = Q.68; each product < 2^61, each sum < 2^62 */
-    const int32_t s30 = sv + (int32_t)rhu((int64_t)sv * cm + (int64_t)cv * sd, 38u);
-    const int32_t c30 = cv + (int32_t)rhu((int64_t)cv * cm - (int64_t)sv * sd, 38u);
-    int32_t so = s30;
-    int32_t co = c30;
-    switch (((uint32_t)j >> 7) & 3u) {
-    case 1u: so = c30; co = -s30; break;
-    case 2u: so = -s30; co = -c30; break;
-    case 3u: so = -c30; co = s30; break;
-    default: break;
+    /* (sin, cos) of j h: (T[i], T[128 - i]) for i = j mod 128, rotated by the quadrant
+     * q = (j >> 7) & 3 (branches: q = 0 costs two tests, q = 3, the small negative angles
+     * of a walk, two tests and three moves) */
+    int32_t sv = SIN_TAB[i], cv = SIN_TAB[128u - i];
+    if ((uint32_t)j & 128u) {
+        const int32_t t = sv;
+        if ((uint32_t)j & 256u) { /* q = 3: (-cos, sin) */
+            sv = -cv;
+            cv = t;
+        } else { /* q = 1: (cos, -sin) */
+            sv = cv;
+            cv = -t;
+        }
+    } else if ((uint32_t)j & 256u) { /* q = 2: (-sin, -cos) */
+        sv = -sv;
+        cv = -cv;
+        OPAQUE(sv); /* no instruction: keeps this a branch (GCC would predicate it, IT + 2) */
     }
+    /* no instruction: orders the quadrant before the D's (fewer registers live at once) */
+    __asm__("" : "+r"(d38) : "r"(sv), "r"(cv));
+    const int32_t d32 = d38 >> 6, d31 = d32 >> 1;
+    const int32_t d3 = fx_mulhr(d32, third);
+    const int32_t so = fx_mlahr(sv, d32, mlshr_n(cv, d31, -d31, fx_mlahr(sv, cv, d3)));
+    const int32_t co = mlshr_n(cv, d32, -d32, fx_mlahr(sv, d31, mlshr_n(cv, d3, -d3, sv)));
     *sin_q1_30 = so;
     *cos_q1_30 = co;
 }
 
+/* j for a Q2.29 angle a: round(a 652 / 2^32) (one SMMULR), within 0.5507 of x/h (652 is
+ * 2^11/pi (1 + 1.6e-4): 0.0507 at |x/h| <= 326); |j| <= 326. */
+static inline __attribute__((always_inline)) int32_t j_q2_29(int32_t a, int32_t kj) { return fx_mulhr(a, kj); }
+
 /* the core out of line, for the single-angle entry points (NULL outputs skipped) */
-static void sincos_q59(int64_t x_q59, int32_t *sin_q1_30, int32_t *cos_q1_30)
+static void sincos_j(uint32_t x_lo, int32_t j, int32_t *sin_q1_30, int32_t *cos_q1_30)
 {
-    /* low word of (x >> 31) taken through uint32_t: a plain int32 for the SMULL in the core
-     * (from "(int32_t)(x >> 31)" GCC 12 derives the high word from x and emits
-     * umull + mla: the 64x64 pitfall) */
-    const int32_t x_q28 = (int32_t)(uint32_t)((uint64_t)x_q59 >> 31);
     int32_t so, co;
-    sincos_core((uint32_t)((uint64_t)x_q59 >> 30), x_q28, &so, &co);
+    sincos_core(x_lo, j, H_Q38, THIRD_Q32, 32u, &so, &co);
     if (sin_q1_30 != 0) *sin_q1_30 = so;
     if (cos_q1_30 != 0) *cos_q1_30 = co;
 }
 
+/* j for X 2^-29 rad given x_q28 = floor(X / 2) (|X| < 2^32): round(x/h) to within
+ * 2^-18 (x/h 2^19 = mulhr(x_q28, 2^31/pi) with error < 1, then rounded); |j| <= 652. */
+static int32_t j_q3_28(int32_t x_q28) { return fx_mlahr(1 << 18, x_q28, KJ_Q3_28) >> 19; }
+
 /*
  * Scaling and overflow: Q3.28 rad in (any value), Q1.30 out, |error| <= 2 LSB (see
- * top of file). Intermediates 64-bit; outputs within [-1, 1], never saturate.
+ * top of file). Outputs within [-1, 1], never saturate.
  */
 void fx_sincos(int32_t angle_q3_28, int32_t *sin_q1_30, int32_t *cos_q1_30)
 {
-    sincos_q59((int64_t)angle_q3_28 * INT64_C(2147483648), sin_q1_30, cos_q1_30);
+    sincos_j((uint32_t)angle_q3_28 << 1, j_q3_28(angle_q3_28), sin_q1_30, cos_q1_30);
 }
 
 /* Scaling and overflow: as fx_sincos, for a Q2.29 angle (exact, no rounding to Q3.28). */
 void fx_sincos_q2_29(int32_t angle_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30)
 {
-    sincos_q59((int64_t)angle_q2_29 * INT64_C(1073741824), sin_q1_30, cos_q1_30);
+    sincos_j((uint32_t)angle_q2_29, j_q2_29(angle_q2_29, KJ_Q2_29), sin_q1_30, cos_q1_30);
 }
 
 /* Scaling and overflow: as fx_sincos_q2_29 for three angles (the same values bit for bit),
- * the core inlined: the control step's one trig call (no per-angle call overhead). */
+ * the core inlined: the control step's one trig call (no per-angle call overhead). Each
+ * angle is read after the previous one's outputs are stored (fewer registers live), so
+ * the arrays must not overlap. */
 void fx_sincos3_q2_29(const int32_t angle_q2_29[3], int32_t sin_q1_30[3], int32_t cos_q1_30[3])
 {
-    const int32_t a0 = angle_q2_29[0], a1 = angle_q2_29[1], a2 = angle_q2_29[2];
-    sincos_core((uint32_t)a0, a0 >> 1, &sin_q1_30[0], &cos_q1_30[0]);
-    sincos_core((uint32_t)a1, a1 >> 1, &sin_q1_30[1], &cos_q1_30[1]);
-    sincos_core((uint32_t)a2, a2 >> 1, &sin_q1_30[2], &cos_q1_30[2]);
+    /* the constants held in registers across the three (the asm, no instruction, hides
+     * their values, so GCC does not rematerialise them per angle; on the M3 it would
+     * spill instead: there GCC's choice is the cheaper) */
+    int32_t kj = KJ_Q2_29, third = THIRD_Q32;
+    uint32_t h38 = H_Q38, bias = 32u;
+#if defined(FX_MULH_ASM) || defined(__riscv)
+    __asm__("" : "+r"(kj), "+r"(third), "+r"(h38), "+r"(bias));
+#endif
+    int32_t a = angle_q2_29[0];
+    sincos_core((uint32_t)a, j_q2_29(a, kj), h38, third, bias, &sin_q1_30[0], &cos_q1_30[0]);
+    a = angle_q2_29[1];
+    sincos_core((uint32_t)a, j_q2_29(a, kj), h38, third, bias, &sin_q1_30[1], &cos_q1_30[1]);
+    a = angle_q2_29[2];
+    sincos_core((uint32_t)a, j_q2_29(a, kj), h38, third, bias, &sin_q1_30[2], &cos_q1_30[2]);
 }
 
-/* Scaling and overflow: sin and cos of a - b, both Q2.29; the difference (up to 8 rad,
- * 33 bits) is formed exactly in 64 bits; same error bound, never saturates. */
+/* Scaling and overflow: sin and cos of a - b, both Q2.29; the difference X = a - b (up to
+ * 8 rad, 33 bits) enters as its low word and floor(X / 2) (exact in int32: a1 - b1 - borrow
+ * for a = 2 a1 + a0, b = 2 b1 + b0); same error bound, never saturates. */
 void fx_sincos_diff_q2_29(int32_t a_q2_29, int32_t b_q2_29, int32_t *sin_q1_30, int32_t *cos_q1_30)
 {
-    const int64_t d = (int64_t)a_q2_29 - (int64_t)b_q2_29;
-    sincos_q59(d * INT64_C(1073741824), sin_q1_30, cos_q1_30);
+    const int32_t half = (a_q2_29 >> 1) - (b_q2_29 >> 1) - (int32_t)(~(uint32_t)a_q2_29 & (uint32_t)b_q2_29 & 1u);
+    sincos_j((uint32_t)a_q2_29 - (uint32_t)b_q2_29, j_q3_28(half), sin_q1_30, cos_q1_30);
 }
 
 int32_t fx_sin(int32_t angle_q3_28)

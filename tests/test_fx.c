@@ -321,6 +321,48 @@ static void test_sincos_q2_29_and_difference_within_bound(void **state)
     assert_true(worst <= (long double)FX_TRIG_MAX_ERR_LSB);
 }
 
+/* Q2.29 entry points where the method is tightest: dense around every multiple of pi/4
+ * (the quadrant edges and the outputs' +-1, which must not pass 2^30) and around the
+ * half-steps (k + 1/2) pi/256 at both ends of Q2.29, where j = round(a 652 / 2^32) strays
+ * farthest from x/h (|d| up to 0.55 pi/256); fx_sincos3_q2_29 gives the same values. */
+static void test_sincos_q2_29_dense_within_bound_and_three_agree(void **state)
+{
+    (void)state;
+    const long double quarter_pi = 0.78539816339744830961566084581988L, step = quarter_pi / 64.0L;
+    long double worst = 0.0L;
+    long double centres[16 + 8];
+    int n = 0;
+    for (int m = -5; m <= 5; m++) centres[n++] = (long double)m * quarter_pi;
+    for (int k = 0; k < 4; k++) { /* half-steps near +-4 rad */
+        centres[n++] = ((long double)(325 - k) + 0.5L) * step;
+        centres[n++] = -((long double)(325 - k) + 0.5L) * step;
+    }
+    for (int c = 0; c < n; c++) {
+        const long double centre = roundl(centres[c] * 536870912.0L);
+        for (int d = -6000; d <= 6000; d += 3) {
+            const long double v = centre + (long double)d;
+            if (v < (long double)INT32_MIN || v > (long double)INT32_MAX) continue;
+            const int32_t a[3] = {(int32_t)v, (int32_t)v + 1, (int32_t)v + 2};
+            int32_t s3[3], c3[3];
+            fx_sincos3_q2_29(a, s3, c3);
+            for (int i = 0; i < 3; i++) {
+                int32_t s = 0, co = 0;
+                fx_sincos_q2_29(a[i], &s, &co);
+                assert_int_equal(s3[i], s);
+                assert_int_equal(c3[i], co);
+                assert_true(s >= -(1 << 30) && s <= (1 << 30) && co >= -(1 << 30) && co <= (1 << 30));
+                const long double al = (long double)a[i] / 536870912.0L;
+                const long double es = fabsl((long double)s - sinl(al) * 1073741824.0L);
+                const long double ec = fabsl((long double)co - cosl(al) * 1073741824.0L);
+                if (es > worst) worst = es;
+                if (ec > worst) worst = ec;
+            }
+        }
+    }
+    printf("fx_sincos_q2_29 dense (quadrant edges, half-steps at +-4 rad): max |err| %.3Lf LSB of Q1.30\n", worst);
+    assert_true(worst <= (long double)FX_TRIG_MAX_ERR_LSB);
+}
+
 static void test_sincos_exact_points_and_null_outputs(void **state)
 {
     (void)state;
@@ -388,6 +430,7 @@ int main(void)
         cmocka_unit_test(test_wrap_pi_lands_in_range_and_preserves_angle),
         cmocka_unit_test(test_sincos_error_within_stated_bound),
         cmocka_unit_test(test_sincos_q2_29_and_difference_within_bound),
+        cmocka_unit_test(test_sincos_q2_29_dense_within_bound_and_three_agree),
         cmocka_unit_test(test_sincos_exact_points_and_null_outputs),
         cmocka_unit_test(test_mulh_matches_its_definition),
     };
