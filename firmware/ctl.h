@@ -13,7 +13,7 @@
 /*
  * docs/controller.md is the math; host_sim/ref_ctl.c computes the same in double.
  * Formats: q, y in Q2.29 rad; rates in Q5.26; accelerations, v, Lf^2 h in Q8.23;
- * Lg Lf h in Q6.25; det Lg Lf h in Q5.26; u in Q9.22 N m; phase s in Q1.30.
+ * Lg Lf h in Q7.24; det Lg Lf h in Q5.26; u in Q9.22 N m; phase s in Q1.30.
  * No floating point; constant loop bounds; every result saturates.
  */
 
@@ -57,7 +57,7 @@ typedef struct {
     q2_29_t y_rad[2];          /* (theta3 - b0(s), theta2 - b1(s)) */
     q5_26_t dy_rad_s[2];       /* H dq */
     q5_26_t h1_rad[2];         /* H's first column -b_k' s' (the rest is constant) */
-    q6_25_t lglfh[2][2];       /* H D^-1 B */
+    q7_24_t lglfh[2][2];       /* H D^-1 B */
     q5_26_t det_lglfh;
     q8_23_t lf2h_rad_s2[2];
     q8_23_t v_rad_s2[2];
@@ -129,7 +129,7 @@ typedef struct {
     q4_27_t ncf13;                                    /* -cf13 */
     q7_24_t np12, np13;                               /* -p12, -p13 */
     int32_t p0_q20;                                   /* p0 in Q.20 (det D's format, rounded) */
-    int64_t a00_q57, a11_q57;                         /* inv_d33, -inv_d22 in Q.57 plus the high word's rounding half 2^31 */
+    int64_t a00_q56, a11_q56;                         /* inv_d33, -inv_d22 in Q.56 plus the high word's rounding half 2^31 */
     q16_15_t nkp, nkd8;                               /* -Kp, -8 Kd (raw: Kd < 8192 /s, else bad) */
     bool bad;                                         /* a weight or constant saturated: the law returns ENUMERIC */
 } ctl_prep_t;

@@ -174,49 +174,48 @@ static inline int64_t ctl_dot(const ctl_prep_t *p, const int32_t basis[7], int k
 }
 #endif
 
-/* a + b and a - b saturated to int32 (*bad set on overflow): the overflow flag of one
- * 32-bit add instead of an int64 sum and its fit test. On overflow the true sum has a's
- * sign (add: a, b of the same sign; sub: of opposite signs). */
-static inline int32_t add_sat(int32_t a, int32_t b, int *bad)
-{
-    int32_t r;
-    if (__builtin_expect(__builtin_add_overflow(a, b, &r), 0)) {
-        *bad = 1;
-        return a < 0 ? INT32_MIN : INT32_MAX;
-    }
-    return r;
-}
-static inline int32_t sub_sat(int32_t a, int32_t b, int *bad)
-{
-    int32_t r;
-    if (__builtin_expect(__builtin_sub_overflow(a, b, &r), 0)) {
-        *bad = 1;
-        return a < 0 ? INT32_MIN : INT32_MAX;
-    }
-    return r;
-}
+/* The law's range tests (not the commands', which saturate quietly): a model intermediate
+ * that does not fit its format ends the evaluation as CTL_ENUMERIC (u = 0, every output 0:
+ * ctl_law_fast's "numeric" exit), so a failed test needs no saturated value, only a branch
+ * to that exit. */
+
+/* x fits int32: its high word is its low word's sign */
+static inline bool fits(int64_t x) { return (int32_t)(x >> 32) == ((int32_t)(uint32_t)(uint64_t)x >> 31); }
 
 /* the low word of x (x known to fit int32) and the high word (floor(x / 2^32): always fits) */
 static inline int32_t lo32(int64_t x) { return (int32_t)(uint32_t)(uint64_t)x; }
 static inline int32_t hi32(int64_t x) { return (int32_t)(x >> 32); }
 #define HALF32 ((int64_t)1 << 31) /* the rounding half of a high word */
 
-/* 4 x (Q5.26 -> Q3.28), *bad set when |x| >= 8 (does not fit) */
-static inline int32_t x4_sat(int32_t x, int *bad)
+/* a - b (*r) in int32; false when it does not fit (one SUBS and the overflow flag) */
+static inline bool sub_ok(int32_t a, int32_t b, int32_t *r) { return !__builtin_sub_overflow(a, b, r); }
+static inline bool add_ok(int32_t a, int32_t b, int32_t *r) { return !__builtin_add_overflow(a, b, r); }
+
+/* a - b saturated to int32, *clipped set on overflow (the commands); on overflow the true
+ * difference has a's sign */
+static inline int32_t sub_sat(int32_t a, int32_t b, int *clipped)
 {
-    if (__builtin_expect(x > (INT32_MAX >> 2) || x < (INT32_MIN >> 2), 0)) {
-        *bad = 1;
-        return x < 0 ? INT32_MIN : INT32_MAX;
+    int32_t r;
+    if (__builtin_expect(__builtin_sub_overflow(a, b, &r), 0)) {
+        *clipped = 1;
+        return a < 0 ? INT32_MIN : INT32_MAX;
     }
-    return x * 4;
+    return r;
+}
+
+/* 2 x (Q5.26 -> Q4.27) into *r; false when |x| >= 16 (does not fit) */
+static inline bool x2_ok(int32_t x, int32_t *r)
+{
+    *r = (int32_t)((uint32_t)x * 2u);
+    return x <= (INT32_MAX >> 1) && x >= (INT32_MIN >> 1);
 }
 
 /* y, dy, h and the curvature term -b'' (s' dtheta1)^2 (Q8.23) of both outputs at the
  * phase s (the estimator's, fw_est: the same value as ctl_phase). b, h = -b' s' and
  * -b'' s'^2 are all three dot products with the degree-6 basis (ctl_prepare elevated
  * the derivative weights to degree 6). */
-static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out,
-                    q8_23_t curv[2], int *bad)
+static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out,
+                    q8_23_t curv[2])
 {
     out->s = s;
     int32_t basis[7];
@@ -245,7 +244,7 @@ static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
          * (CTL_W_MAX), and a sum is a convex combination of them up to the basis error
          * (sum B_i <= 2^30 + 2^7: at most 2^8 + 1 LSB beyond the weights' hull) */
         const int32_t bk = lo32(SUM(k, 0) >> 30), hk = lo32(SUM(k, 1) >> 30), ck = lo32(SUM(k, 2) >> 30);
-        out->y_rad[k] = sub_sat(q[qa], bk, bad);
+        if (__builtin_expect(!sub_ok(q[qa], bk, &out->y_rad[k]), 0)) return false;
         out->h1_rad[k] = hk;
         /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52 rounded to Q5.26 (|.| < 2^37), + dq_a;
          * the same value as rounding (h dtheta1 + dq_a 2^26) / 2^26 (an exact multiple of
@@ -254,14 +253,15 @@ static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
         curv[k] = sat(mr(ck, dq0sq, 22u), &quiet); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
     }
 #undef SUM
+    return true;
 }
 
 /* bias = C dq (eq 4, when coriolis) + G (eq 5), Q9.22 N m, summed in int64 and the row
  * saturated once. G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 rounded at 2^32 to
  * Q.20 (fx_mulhr; |.| < 2^29), then x 4 (exact) into Q9.22: 1/2 LSB of Q.20 = 4.8e-7 N m
  * per entry (negated constants from ctl_prepare). */
-static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const ctl_diff_t *td, const q5_26_t dq[3],
-                 int32_t b[3], int *bad)
+static bool bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const ctl_diff_t *td, const q5_26_t dq[3],
+                 int32_t b[3])
 {
     const model_fx_params_t *m = &p->model;
     int64_t b1 = (int64_t)fx_mulhr(p->ng1c, t->sin_q[0]) * 4, b2 = (int64_t)fx_mulhr(m->g2c, t->sin_q[1]) * 4;
@@ -278,9 +278,11 @@ static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
         b2 += mr(k12, w1, 21u);
         b3 -= mr(k13, w1, 21u);
     }
-    b[0] = sat(b1, bad);
-    b[1] = sat(b2, bad);
-    b[2] = sat(b3, bad);
+    if (__builtin_expect(!(fits(b1) && fits(b2) && fits(b3)), 0)) return false; /* beyond +-512 N m */
+    b[0] = lo32(b1);
+    b[1] = lo32(b2);
+    b[2] = lo32(b3);
+    return true;
 }
 
 /* x = n R 2^-sh rounded (half up) and saturated (n int32, R from ctl_recip, possibly
@@ -288,14 +290,23 @@ static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
  * Lf h near the gait) from the product's high word with 32-bit shifts: then |x| < 2^30
  * fits; for sh = 32 the rounding bit is the low word's top bit (exact half-up rounding),
  * for sh >= 33 the high word is rounded at bit sh - 33 (the truncated low word adds at
- * most 2^-(sh-32) LSB). Below 32 (a det far from the model's range) the 64-bit shift. */
-static inline int32_t scale_recip(int32_t n, int32_t r, unsigned sh, int *bad)
+ * most 2^-(sh-32) LSB). Below 32 (a det far from the model's range) the 64-bit shift.
+ * Returns false when x does not fit int32. */
+static inline bool scale_recip(int32_t n, int32_t r, unsigned sh, int32_t *x)
 {
     const int64_t p = mul(n, r);
     const int32_t hi = (int32_t)(p >> 32);
-    if (__builtin_expect(sh >= 33u, 1)) return (hi + (1 << (sh - 33u))) >> (sh - 32u);
-    if (sh == 32u) return hi + (int32_t)((uint32_t)(uint64_t)p >> 31);
-    return sat(rs(p, sh), bad);
+    if (__builtin_expect(sh >= 33u, 1)) {
+        *x = (hi + (1 << (sh - 33u))) >> (sh - 32u);
+        return true;
+    }
+    if (sh == 32u) {
+        *x = hi + (int32_t)((uint32_t)(uint64_t)p >> 31);
+        return true;
+    }
+    const int64_t v = rs(p, sh);
+    *x = lo32(v);
+    return fits(v);
 }
 
 /* Output k's commands: Lf^2 h = curv - H_k D^-1 bias, v = -Kp y - Kd dy, and w = v - Lf^2 h
@@ -319,15 +330,12 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
                        const ctl_trig_t *t, ctl_out_t *out)
 {
     const model_fx_params_t *mp = &p->model;
-    int bad = p->bad ? 1 : 0;
     q8_23_t curv[2];
-    outputs(p, s, q, dq, out, curv, &bad);
-    out->u_nm[0] = 0;
-    out->u_nm[1] = 0;
     int32_t be[3];
     ctl_diff_t td;
+    if (__builtin_expect(p->bad, 0) || __builtin_expect(!outputs(p, s, q, dq, out, curv), 0)) goto numeric;
     trig_diff(t, &td);
-    bias(p, coriolis, t, &td, dq, be, &bad);
+    if (__builtin_expect(!bias(p, coriolis, t, &td, dq, be), 0)) goto numeric;
     /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3), Q.20: c^2 from the Q2.28 cosines x 4 (Q.30,
      * exact; |.| <= 2^30 + 12): Q.60 -> Q.28 (fx_mulhr, 1/2 LSB); -p (Q7.24) x c^2 (Q.28) =
      * Q.52 -> Q.20, accumulated on p0 in Q.20 (ctl_prepare; each term < 2^27: no wrap).
@@ -335,7 +343,7 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     const int32_t c12x = td.c12 * 4, c13x = td.c13 * 4; /* Q.30 */
     const int32_t c12sq = fx_mulhr(c12x, c12x), c13sq = fx_mulhr(c13x, c13x);
     const int32_t det = fx_mlahr(fx_mlahr(p->p0_q20, p->np12, c12sq), p->np13, c13sq); /* Q.20 */
-    if (det <= 0) return CTL_ENUMERIC;
+    if (__builtin_expect(det <= 0, 0)) goto numeric;
     unsigned ed = 0;
     const int32_t rd = ctl_recip((uint32_t)det, &ed); /* 1/det_raw = rd 2^-ed */
     /* cofactor terms, Q.25: Q4.27 constant x Q.30 cosine = Q.57 -> Q.25 (|.| < 2^29: the
@@ -345,29 +353,36 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     /* -ef - k3, -k2 - k3 (Q.25; |ef|, |cf| < 8 so |.| < 2^29: no overflow) */
     const int32_t n1 = p->nef_q25 + nk3, n2 = nk3 - k2;
     /* n(bias) = ef b1 + k2 b2 - k3 b3: Q.25 x Q9.22 = Q.47 (< 2^61) -> Q.19 */
-    const int64_t nb47 = mac(mac(mul(p->ef_q25, be[0]), k2, be[1]), nk3, be[2]);
-    const int32_t nb = sat(rs(nb47, 28u), &bad);
+    const int64_t nb47 = rs(mac(mac(mul(p->ef_q25, be[0]), k2, be[1]), nk3, be[2]), 28u);
+    if (__builtin_expect(!fits(nb47), 0)) goto numeric;
     /* x1 = n / det: n R 2^-ed 2^20 (det Q.20): Q.25 n -> Q2.29 and Q.19 nb -> Q8.23 both
      * need >> (ed - 24) */
-    const int32_t m1 = scale_recip(n1, rd, ed - 24u, &bad), m2 = scale_recip(n2, rd, ed - 24u, &bad);
-    const int32_t mb = scale_recip(nb, rd, ed - 24u, &bad);
-    /* g = h - e (Q5.26: e (Q.25) x 2 exactly, |e| < 16), then x 4 into Q3.28: |g| < 8, else
+    int32_t m1, m2, mb;
+    if (__builtin_expect(!(scale_recip(n1, rd, ed - 24u, &m1) && scale_recip(n2, rd, ed - 24u, &m2) &&
+                           scale_recip(lo32(nb47), rd, ed - 24u, &mb)),
+                         0))
+        goto numeric;
+    /* g = h - e (Q5.26: e (Q.25) x 2 exactly, |e| < 16), then x 2 into Q4.27: |g| < 16, else
      * a numeric fault (near the gait |g| < 5) */
-    const int32_t g0 = sub_sat(out->h1_rad[0], e13 * 2, &bad); /* Q5.26 */
-    const int32_t g1 = add_sat(out->h1_rad[1], e12 * 2, &bad);
-    const int32_t g0x = x4_sat(g0, &bad), g1x = x4_sat(g1, &bad); /* Q3.28 */
-    /* Lg Lf h, Q6.25: Q3.28 x Q2.29 = Q.57, its high word; the constants 1/D33 and -1/D22
-     * (Q4.27) enter at Q.57 with the rounding half (a00_q57, a11_q57; |.| < 2^61, and
+    int32_t g0, g1, g0x, g1x;
+    if (__builtin_expect(!(sub_ok(out->h1_rad[0], e13 * 2, &g0) && add_ok(out->h1_rad[1], e12 * 2, &g1) &&
+                           x2_ok(g0, &g0x) && x2_ok(g1, &g1x)),
+                         0))
+        goto numeric;
+    /* Lg Lf h, Q7.24: Q4.27 x Q2.29 = Q.56, its high word; the constants 1/D33 and -1/D22
+     * (Q4.27) enter at Q.56 with the rounding half (a00_q56, a11_q56; |.| < 2^61, and
      * |g m| < 2^62: the sum fits int64). One rounding per entry; every entry fits. */
     int32_t(*a)[2] = out->lglfh;
-    a[0][0] = hi32(mac(p->a00_q57, g0x, m1));
-    a[0][1] = hi32(mac(p->a00_q57, g0x, m2));
+    a[0][0] = hi32(mac(p->a00_q56, g0x, m1));
+    a[0][1] = hi32(mac(p->a00_q56, g0x, m2));
     a[1][0] = hi32(mac(HALF32, g1x, m1));
-    a[1][1] = hi32(mac(p->a11_q57, g1x, m2));
-    /* det: Q.50 products -> Q5.26. A difference of two int32 x int32 products never
+    a[1][1] = hi32(mac(p->a11_q56, g1x, m2));
+    /* det: Q.48 products -> Q5.26. A difference of two int32 x int32 products never
      * overflows int64: a b <= 2^62 and c d >= -2^62 + 2^31, so |a b - c d| <= 2^63 - 2^31 */
-    const int64_t d50 = mul(a[0][0], a[1][1]) - mul(a[0][1], a[1][0]);
-    out->det_lglfh = sat(rs(d50, 24u), &bad);
+    const int64_t d26 = rs(mul(a[0][0], a[1][1]) - mul(a[0][1], a[1][0]), 22u);
+    if (__builtin_expect(!fits(d26), 0)) goto numeric;
+    const int32_t da = lo32(d26);
+    out->det_lglfh = da;
     /* Lf^2 h, v and w are commands, not model intermediates: like ctl_linearise they
      * saturate quietly (the torque limit then clips u); a single stale sample at an impact
      * drives them past Q8.23 and must not be a numeric fault. */
@@ -375,28 +390,40 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     q8_23_t w[2];
     w[0] = command(p, out, 0, curv[0], g0, mb, mp->inv_d33, be[2], &clipped);
     w[1] = command(p, out, 1, curv[1], g1, mb, mp->inv_d22, be[1], &clipped);
-    if (bad) return CTL_ENUMERIC;
-    const int32_t da = out->det_lglfh;
-    if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) return CTL_ESINGULAR;
-    /* u = A^-1 w by Cramer: numerators Q6.25 x Q8.23 = Q.48 (a difference of two int32
+    if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) {
+        out->u_nm[0] = 0;
+        out->u_nm[1] = 0;
+        return CTL_ESINGULAR;
+    }
+    /* u = A^-1 w by Cramer: numerators Q7.24 x Q8.23 = Q.47 (a difference of two int32
      * products: no overflow, see det above) -> Q.24 */
     const int64_t n0 = mul(a[1][1], w[0]) - mul(a[0][1], w[1]);
     const int64_t nn1 = mul(a[0][0], w[1]) - mul(a[1][0], w[0]);
-    const int32_t u0n = sat(rs(n0, 24u), &bad), u1n = sat(rs(nn1, 24u), &bad);
-    if (bad) { /* |numerator| >= 128 (|u| >= 128 / |det|: beyond any torque limit near the gait): the exact 64-bit division */
-        const int64_t den = (int64_t)da; /* Q.48 / Q.26 = Q.22 */
-        out->u_nm[0] = ctl_div_round_sat(n0, den);
-        out->u_nm[1] = ctl_div_round_sat(nn1, den);
+    const int64_t u0n = rs(n0, 23u), u1n = rs(nn1, 23u);
+    if (__builtin_expect(!(fits(u0n) && fits(u1n)), 0)) {
+        /* |numerator| >= 128 (|u| >= 128 / |det|: beyond any torque limit near the gait):
+         * the exact 64-bit division */
+        out->u_nm[0] = ctl_div_round_sat(n0 * 2, da); /* Q.48 / Q.26 = Q.22 (|n| < 2^62: x 2 fits) */
+        out->u_nm[1] = ctl_div_round_sat(nn1 * 2, da);
         return CTL_OK;
     }
     unsigned ea = 0;
     const int32_t ra = ctl_recip((uint32_t)(da < 0 ? -da : da), &ea);
     const int32_t rs_a = da < 0 ? -ra : ra; /* 1 / det = rs_a 2^-ea; |rs_a| < 2^31 */
     /* u = n / det: Q.24 n R 2^-ea 2^26 -> Q9.22: >> (ea - 24) (32 or 33 for |det| in
-     * [0.25, 1), the gait's range: the high-word path); a saturated |u| >= 512 N m is
-     * clipped by ctl_saturate like any other */
-    int quiet = 0;
-    out->u_nm[0] = scale_recip(u0n, rs_a, ea - 24u, &quiet);
-    out->u_nm[1] = scale_recip(u1n, rs_a, ea - 24u, &quiet);
+     * [0.25, 1), the gait's range: the high-word path); a |u| >= 512 N m saturates (the
+     * sign of n / det) and is clipped by ctl_saturate like any other */
+    const int32_t n0q = lo32(u0n), n1q = lo32(u1n);
+    int32_t u0, u1;
+    if (__builtin_expect(!scale_recip(n0q, rs_a, ea - 24u, &u0), 0)) u0 = ((n0q < 0) != (rs_a < 0)) ? INT32_MIN : INT32_MAX;
+    if (__builtin_expect(!scale_recip(n1q, rs_a, ea - 24u, &u1), 0)) u1 = ((n1q < 0) != (rs_a < 0)) ? INT32_MIN : INT32_MAX;
+    out->u_nm[0] = u0;
+    out->u_nm[1] = u1;
     return CTL_OK;
+numeric: { /* every output 0 (s kept): nothing of a failed evaluation reaches the telemetry */
+    static const ctl_out_t zero = {0};
+    *out = zero;
+    out->s = s;
+    return CTL_ENUMERIC;
+}
 }

@@ -42,7 +42,7 @@ static void outputs(const gait_fx_t *gait, const q2_29_t q_rad[3], const q5_26_t
     }
 }
 
-/* Lg Lf h = H D^-1 B (Q6.25) and its determinant (Q5.26). */
+/* Lg Lf h = H D^-1 B (Q7.24) and its determinant (Q5.26). */
 static ctl_err_t decoupling(const model_fx_params_t *model, const model_fx_inertia_t *in, ctl_out_t *out)
 {
     static const q9_22_t b_col_nm[2][3] = {
@@ -52,29 +52,29 @@ static ctl_err_t decoupling(const model_fx_params_t *model, const model_fx_inert
     for (int j = 0; j < 2; j++) {
         q8_23_t x[3];
         if (model_fx_solve(model, in, b_col_nm[j], x) != MODEL_FX_OK) return CTL_ENUMERIC;
-        /* x raw = D^-1 B e_j in Q2.29; 29 + 26 - 30 = 25: Q6.25 */
-        for (int k = 0; k < 2; k++) out->lglfh[k][j] = h_row(out->h1_rad[k], k, x, 30u);
+        /* x raw = D^-1 B e_j in Q2.29; 29 + 26 - 31 = 24: Q7.24 */
+        for (int k = 0; k < 2; k++) out->lglfh[k][j] = h_row(out->h1_rad[k], k, x, 31u);
     }
-    /* det = a00 a11 - a01 a10: products 50 fraction bits, each < 2^62; halve before subtracting */
+    /* det = a00 a11 - a01 a10: products 48 fraction bits, each < 2^62; halve before subtracting */
     int64_t p = (int64_t)out->lglfh[0][0] * (int64_t)out->lglfh[1][1];
     int64_t r = (int64_t)out->lglfh[0][1] * (int64_t)out->lglfh[1][0];
-    int64_t det49 = ctl_round_shift64(p, 1u) - ctl_round_shift64(r, 1u);
-    out->det_lglfh = fx_sat32(ctl_round_shift64(det49, 23u)); /* 49 -> 26 */
+    int64_t det47 = ctl_round_shift64(p, 1u) - ctl_round_shift64(r, 1u);
+    out->det_lglfh = fx_sat32(ctl_round_shift64(det47, 21u)); /* 47 -> 26 */
     if (fx_abs(out->det_lglfh) < CTL_DET_MIN_Q5_26) return CTL_ESINGULAR;
     return CTL_OK;
 }
 
 /* u = A^-1 w by Cramer: u0 = (a11 w0 - a01 w1) / det, u1 = (a00 w1 - a10 w0) / det.
- * A Q6.25, w Q8.23: numerators 48 fraction bits (halved to 47); det Q5.26 -> u Q9.22
- * needs num(47) / (det(26) / 2^1): num x 2 / det. */
+ * A Q7.24, w Q8.23: numerators 47 fraction bits (halved to 46); det Q5.26 -> u Q9.22
+ * needs num(46) / (det(26) / 2^2): num x 4 / det. */
 static void solve2(const ctl_out_t *out, const q8_23_t w[2], q9_22_t u_nm[2])
 {
-    const q6_25_t (*a)[2] = out->lglfh;
+    const q7_24_t (*a)[2] = out->lglfh;
     int64_t n0 = ctl_round_shift64((int64_t)a[1][1] * w[0], 1u) - ctl_round_shift64((int64_t)a[0][1] * w[1], 1u);
     int64_t n1 = ctl_round_shift64((int64_t)a[0][0] * w[1], 1u) - ctl_round_shift64((int64_t)a[1][0] * w[0], 1u);
-    const int64_t den = out->det_lglfh; /* |n| < 2^62: x 2 fits */
-    u_nm[0] = ctl_div_round_sat(n0 * 2, den);
-    u_nm[1] = ctl_div_round_sat(n1 * 2, den);
+    const int64_t den = out->det_lglfh; /* halved: |n| < 2^61, x 4 fits */
+    u_nm[0] = ctl_div_round_sat(n0 * 4, den);
+    u_nm[1] = ctl_div_round_sat(n1 * 4, den);
 }
 
 ctl_err_t ctl_linearise(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
