@@ -310,6 +310,39 @@ static void test_trig_matches_single_angle_trig(void **state)
     }
 }
 
+/* A model intermediate beyond its format is a numeric fault: CTL_ENUMERIC with u = 0 and
+ * every output 0 (s kept), never a wrapped or half-filled ctl_out_t. (1) rates of 30 rad/s
+ * with theta1 - theta2 = 1 rad make C dq about 0.5 m r^2 sin(1) 900 = 1900 N m, beyond
+ * +-512 (hzd), while ctc (no C dq) still answers; (2) a preparation marked bad (a gait of
+ * degree 2) fails before any arithmetic. */
+static void test_numeric_fault_returns_zero_outputs(void **state)
+{
+    (void)state;
+    const q2_29_t q[3] = {FX_Q2_29(0.5), FX_Q2_29(-0.5), FX_Q2_29(0.1)};
+    const q5_26_t dq[3] = {FX_Q5_26(30.0), FX_Q5_26(30.0), FX_Q5_26(30.0)};
+    ctl_out_t out;
+    memset(&out, 0x5A, sizeof out);
+    assert_int_equal(ctl_hzd(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, q, dq, &out), CTL_ENUMERIC);
+    const q1_30_t s = ctl_phase(&GAIT_BOOK, q[0]);
+    assert_int_equal(out.s, s);
+    ctl_out_t zero;
+    memset(&zero, 0, sizeof zero);
+    zero.s = s;
+    assert_memory_equal(&out, &zero, sizeof out);
+    assert_int_not_equal(ctl_ctc(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, q, dq, &out), CTL_ENUMERIC);
+    gait_fx_t g = GAIT_BOOK;
+    g.degree = 2;
+    ctl_prep_t prep;
+    ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
+    assert_true(prep.bad);
+    ctl_trig_t t;
+    ctl_trig(q, &t);
+    const q5_26_t dq_slow[3] = {FX_Q5_26(1.0), 0, 0};
+    memset(&out, 0x5A, sizeof out);
+    assert_int_equal(ctl_law_fast(&prep, true, s, q, dq_slow, &t, &out), CTL_ENUMERIC);
+    assert_memory_equal(&out, &zero, sizeof out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -320,6 +353,7 @@ int main(void)
         cmocka_unit_test(test_saturation_clips_at_u_max_and_reports_it),
         cmocka_unit_test(test_out_of_range_command_saturates_instead_of_faulting),
         cmocka_unit_test(test_trig_matches_single_angle_trig),
+        cmocka_unit_test(test_numeric_fault_returns_zero_outputs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
