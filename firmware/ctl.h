@@ -137,6 +137,8 @@ typedef struct {
 /* every Bezier weight (before its offset) lies within +-CTL_W_MAX, else ctl_prepare marks
  * the preparation bad: the margin to int32 covers the basis rounding (ctl_fast.c) */
 #define CTL_W_MAX (INT32_MAX - 1024)
+/* |g1c|, |g2c|, |g3c| (Q9.22) at most CTL_G_MAX (511.999999 N m), else the preparation is bad */
+#define CTL_G_MAX (INT32_MAX - 3)
 
 /* sin and cos of theta1..3 (Q1.30, fx_sincos3_q2_29: error <= FX_TRIG_MAX_ERR_LSB); the
  * law forms those of theta1 - theta2 and theta1 - theta3 by the angle-difference

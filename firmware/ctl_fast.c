@@ -134,9 +134,10 @@ _Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 56
 #define CTL_DOTS_ASM 1
 /* Thumb-2 (M3, M4F): the seven basis values stay in r2-r8, the weights come three at a time
  * (LDM), each accumulator starts from its offset (LDRD at a fixed distance from the advancing
- * weight pointer) and leaves by STRD: 12 instructions a set. GCC keeps the basis in stack
+ * weight pointer) and leaves as acc >> 30 (its low word: it fits, see outputs): 14
+ * instructions a set. GCC keeps the basis in stack
  * slots and reloads it per set. The same sums as the C below (PIL: bit for bit). */
-void ctl_dots6(const ctl_prep_t *p, const int32_t basis[7], int64_t acc[6]);
+void ctl_dots6(const ctl_prep_t *p, const int32_t basis[7], int32_t sum30[6]);
 #define DOT_SET(off)                                                                             \
     "ldrd r12, lr, [r0, #" #off "]\n\t"                                                           \
     "ldmia r0!, {r9, r10, r11}\n\t"                                                              \
@@ -145,7 +146,9 @@ void ctl_dots6(const ctl_prep_t *p, const int32_t basis[7], int64_t acc[6]);
     "smlal r12, lr, r9, r5\n\tsmlal r12, lr, r10, r6\n\tsmlal r12, lr, r11, r7\n\t"              \
     "ldr r9, [r0], #4\n\t"                                                                       \
     "smlal r12, lr, r9, r8\n\t"                                                                   \
-    "strd r12, lr, [r1], #8\n\t"
+    "lsr r12, r12, #30\n\t"                                                                       \
+    "orr r12, r12, lr, lsl #2\n\t"                                                                \
+    "str r12, [r1], #4\n\t"
 /* r0 = p (w0_rad at 0): at set m, r0 = p + 28 m and its offset off_q30[m % 2][m / 2] lies
  * 168 + 8 (3 (m % 2) + m / 2) - 28 m bytes on */
 __asm__(".section .text.ctl_dots6,\"ax\",%progbits\n\t"
@@ -221,11 +224,11 @@ static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
     int32_t basis[7];
     basis6(s, basis);
 #ifdef CTL_DOTS_ASM
-    int64_t acc[6];
-    ctl_dots6(p, basis, acc);
-#define SUM(k, j) acc[2 * (j) + (k)]
+    int32_t sum30[6];
+    ctl_dots6(p, basis, sum30);
+#define SUM30(k, j) sum30[2 * (j) + (k)]
 #else
-#define SUM(k, j) ctl_dot(p, basis, (k), (j))
+#define SUM30(k, j) lo32(ctl_dot(p, basis, (k), (j)) >> 30)
 #endif
     /* theta1-dot^2, dy and the curvature term feed only the commands v and Lf^2 h: they
      * saturate quietly like those (a stale rate at an impact sends them past their
@@ -243,7 +246,7 @@ static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
         /* each sum >> 30 fits int32: ctl_prepare keeps every weight within +-(2^31 - 2^10)
          * (CTL_W_MAX), and a sum is a convex combination of them up to the basis error
          * (sum B_i <= 2^30 + 2^7: at most 2^8 + 1 LSB beyond the weights' hull) */
-        const int32_t bk = lo32(SUM(k, 0) >> 30), hk = lo32(SUM(k, 1) >> 30), ck = lo32(SUM(k, 2) >> 30);
+        const int32_t bk = SUM30(k, 0), hk = SUM30(k, 1), ck = SUM30(k, 2);
         if (__builtin_expect(!sub_ok(q[qa], bk, &out->y_rad[k]), 0)) return false;
         out->h1_rad[k] = hk;
         /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52 rounded to Q5.26 (|.| < 2^37), + dq_a;
@@ -252,7 +255,7 @@ static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
         out->dy_rad_s[k] = sat(mr(out->h1_rad[k], dq[0], 26u) + dq[qa], &quiet);
         curv[k] = sat(mr(ck, dq0sq, 22u), &quiet); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
     }
-#undef SUM
+#undef SUM30
     return true;
 }
 
@@ -264,8 +267,11 @@ static bool bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
                  int32_t b[3])
 {
     const model_fx_params_t *m = &p->model;
-    int64_t b1 = (int64_t)fx_mulhr(p->ng1c, t->sin_q[0]) * 4, b2 = (int64_t)fx_mulhr(m->g2c, t->sin_q[1]) * 4;
-    int64_t b3 = (int64_t)fx_mulhr(p->ng3c, t->sin_q[2]) * 4;
+    /* x 4 in 32 bits: |g c| <= 2^31 - 4 (ctl_prepare, CTL_G_MAX) keeps |round(g s / 2^32)| x 4
+     * inside int32 */
+    int32_t b1 = (int32_t)((uint32_t)fx_mulhr(p->ng1c, t->sin_q[0]) * 4u);
+    int32_t b2 = (int32_t)((uint32_t)fx_mulhr(m->g2c, t->sin_q[1]) * 4u);
+    int32_t b3 = (int32_t)((uint32_t)fx_mulhr(p->ng3c, t->sin_q[2]) * 4u);
     if (coriolis) {
         /* C dq = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2), k = d_c sin.
          * dq_i^2: Q5.26 x Q5.26 = Q.52 -> Q11.20 from the high word (|dq| < 32 rad/s, so
@@ -273,15 +279,17 @@ static bool bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
          * k: Q6.25 x Q.30 (the Q2.28 sine x 4, exact) = Q.55 -> Q.23 (|k| < 2^29.1). */
         const int32_t w1 = fx_mulhr(dq[0], dq[0]), w2 = fx_mulhr(dq[1], dq[1]), w3 = fx_mulhr(dq[2], dq[2]);
         const int32_t k12 = fx_mulhr(m->d12c, td->s12 * 4), k13 = fx_mulhr(m->d13c, td->s13 * 4);
-        /* k dq^2: Q.23 x Q11.20 = Q.43 (< 2^59.1) -> Q9.22 */
-        b1 += rs(mac(mul(k13, w3), -k12, w2), 21u); /* |k12| < 2^30: -k12 fits */
-        b2 += mr(k12, w1, 21u);
-        b3 -= mr(k13, w1, 21u);
+        /* k dq^2: Q.23 x Q11.20 = Q.43 (< 2^59.1) -> Q9.22; each C dq entry and each row
+         * must fit (beyond +-512 N m: a numeric fault) */
+        const int64_t c1 = rs(mac(mul(k13, w3), -k12, w2), 21u); /* |k12| < 2^30: -k12 fits */
+        const int64_t c2 = mr(k12, w1, 21u), c3 = mr(k13, w1, 21u);
+        if (__builtin_expect(!(fits(c1) && fits(c2) && fits(c3)), 0)) return false;
+        if (__builtin_expect(!(add_ok(b1, lo32(c1), &b1) && add_ok(b2, lo32(c2), &b2) && sub_ok(b3, lo32(c3), &b3)), 0))
+            return false;
     }
-    if (__builtin_expect(!(fits(b1) && fits(b2) && fits(b3)), 0)) return false; /* beyond +-512 N m */
-    b[0] = lo32(b1);
-    b[1] = lo32(b2);
-    b[2] = lo32(b3);
+    b[0] = b1;
+    b[1] = b2;
+    b[2] = b3;
     return true;
 }
 
@@ -372,14 +380,15 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     /* Lg Lf h, Q7.24: Q4.27 x Q2.29 = Q.56, its high word; the constants 1/D33 and -1/D22
      * (Q4.27) enter at Q.56 with the rounding half (a00_q56, a11_q56; |.| < 2^61, and
      * |g m| < 2^62: the sum fits int64). One rounding per entry; every entry fits. */
-    int32_t(*a)[2] = out->lglfh;
-    a[0][0] = hi32(mac(p->a00_q56, g0x, m1));
-    a[0][1] = hi32(mac(p->a00_q56, g0x, m2));
-    a[1][0] = hi32(mac(HALF32, g1x, m1));
-    a[1][1] = hi32(mac(p->a11_q56, g1x, m2));
+    const int32_t a00 = hi32(mac(p->a00_q56, g0x, m1)), a01 = hi32(mac(p->a00_q56, g0x, m2));
+    const int32_t a10 = hi32(mac(HALF32, g1x, m1)), a11 = hi32(mac(p->a11_q56, g1x, m2));
+    out->lglfh[0][0] = a00;
+    out->lglfh[0][1] = a01;
+    out->lglfh[1][0] = a10;
+    out->lglfh[1][1] = a11;
     /* det: Q.48 products -> Q5.26. A difference of two int32 x int32 products never
      * overflows int64: a b <= 2^62 and c d >= -2^62 + 2^31, so |a b - c d| <= 2^63 - 2^31 */
-    const int64_t d26 = rs(mul(a[0][0], a[1][1]) - mul(a[0][1], a[1][0]), 22u);
+    const int64_t d26 = rs(mul(a00, a11) - mul(a01, a10), 22u);
     if (__builtin_expect(!fits(d26), 0)) goto numeric;
     const int32_t da = lo32(d26);
     out->det_lglfh = da;
@@ -397,8 +406,8 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     }
     /* u = A^-1 w by Cramer: numerators Q7.24 x Q8.23 = Q.47 (a difference of two int32
      * products: no overflow, see det above) -> Q.24 */
-    const int64_t n0 = mul(a[1][1], w[0]) - mul(a[0][1], w[1]);
-    const int64_t nn1 = mul(a[0][0], w[1]) - mul(a[1][0], w[0]);
+    const int64_t n0 = mul(a11, w[0]) - mul(a01, w[1]);
+    const int64_t nn1 = mul(a00, w[1]) - mul(a10, w[0]);
     const int64_t u0n = rs(n0, 23u), u1n = rs(nn1, 23u);
     if (__builtin_expect(!(fits(u0n) && fits(u1n)), 0)) {
         /* |numerator| >= 128 (|u| >= 128 / |det|: beyond any torque limit near the gait):

@@ -41,6 +41,9 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     if (m < 3 || m > GAIT_MAX_DEGREE) { p->bad = true; return; }
     p->degree = m;
     int bad = 0;
+    if (model->g1c > CTL_G_MAX || model->g1c < -CTL_G_MAX || model->g2c > CTL_G_MAX || model->g2c < -CTL_G_MAX ||
+        model->g3c > CTL_G_MAX || model->g3c < -CTL_G_MAX)
+        bad = 1; /* the law's G x 4 in 32 bits (ctl_fast.c bias) */
     p->ng1c = psat(-(int64_t)model->g1c, &bad);
     p->ng3c = psat(-(int64_t)model->g3c, &bad);
     p->ef_q25 = psat(rs(model->ef, 2u), &bad);
