@@ -131,6 +131,7 @@ typedef struct {
     int32_t p0_q20;                                   /* p0 in Q.20 (det D's format, rounded) */
     int64_t a00_q56, a11_q56;                         /* inv_d33, -inv_d22 in Q.56 plus the high word's rounding half 2^31 */
     q16_15_t nkp, nkd8;                               /* -Kp, -8 Kd (raw: Kd < 8192 /s, else bad) */
+    q4_27_t ninv_d33, ninv_d22;                       /* -1/D33, -1/D22 */
     bool bad;                                         /* a weight or constant saturated: the law returns ENUMERIC */
 } ctl_prep_t;
 

@@ -213,12 +213,12 @@ static inline bool x2_ok(int32_t x, int32_t *r)
     return x <= (INT32_MAX >> 1) && x >= (INT32_MIN >> 1);
 }
 
-/* y, dy, h and the curvature term -b'' (s' dtheta1)^2 (Q8.23) of both outputs at the
- * phase s (the estimator's, fw_est: the same value as ctl_phase). b, h = -b' s' and
- * -b'' s'^2 are all three dot products with the degree-6 basis (ctl_prepare elevated
- * the derivative weights to degree 6). */
+/* y, dy, h and c = -b'' s'^2 (Q9.22, the curvature coefficient: Lf^2 h's term c dtheta1^2)
+ * of both outputs at the phase s (the estimator's, fw_est: the same value as ctl_phase).
+ * b, h = -b' s' and -b'' s'^2 are all three dot products with the degree-6 basis
+ * (ctl_prepare elevated the derivative weights to degree 6). */
 static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out,
-                    q8_23_t curv[2])
+                    int32_t c[2])
 {
     out->s = s;
     int32_t basis[7];
@@ -230,30 +230,23 @@ static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
 #else
 #define SUM30(k, j) lo32(ctl_dot(p, basis, (k), (j)) >> 30)
 #endif
-    /* theta1-dot^2, dy and the curvature term feed only the commands v and Lf^2 h: they
-     * saturate quietly like those (a stale rate at an impact sends them past their
-     * formats); the model intermediates below still flag a numeric fault. */
+    /* dy feeds only the commands v and Lf^2 h: it saturates quietly like those (a stale
+     * rate at an impact sends it past Q5.26); y is a model intermediate (numeric fault). */
     int quiet = 0;
-    /* dtheta1^2, Q8.23: round(dq^2 / 2^29) is fx_mulhr(2 dq, 4 dq) (the same value, one
-     * SMMULR on the M4F) while 4 dq fits, |dtheta1| < 8 rad/s (walking: < 3); beyond, the
-     * 64-bit product (from 16 rad/s on it saturates quietly) */
-    const int32_t dq0 = dq[0];
-    const int32_t dq0sq = __builtin_expect((uint32_t)dq0 + (1u << 29) < (1u << 30), 1) ? fx_mulhr(dq0 * 2, dq0 * 4)
-                                                                                        : sat(mr(dq0, dq0, 29u), &quiet);
 #pragma GCC unroll 2 /* straight-line (GCC and clang): measured 12 instructions fewer a tick on the M3 */
     for (int k = 0; k < 2; k++) {
         const int qa = (k == 0) ? 2 : 1; /* theta3 (torso), theta2 (swing) */
         /* each sum >> 30 fits int32: ctl_prepare keeps every weight within +-(2^31 - 2^10)
          * (CTL_W_MAX), and a sum is a convex combination of them up to the basis error
          * (sum B_i <= 2^30 + 2^7: at most 2^8 + 1 LSB beyond the weights' hull) */
-        const int32_t bk = SUM30(k, 0), hk = SUM30(k, 1), ck = SUM30(k, 2);
+        const int32_t bk = SUM30(k, 0), hk = SUM30(k, 1);
+        c[k] = SUM30(k, 2);
         if (__builtin_expect(!sub_ok(q[qa], bk, &out->y_rad[k]), 0)) return false;
         out->h1_rad[k] = hk;
         /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52 rounded to Q5.26 (|.| < 2^37), + dq_a;
          * the same value as rounding (h dtheta1 + dq_a 2^26) / 2^26 (an exact multiple of
          * 2^26 adds after the rounding), without the second product */
-        out->dy_rad_s[k] = sat(mr(out->h1_rad[k], dq[0], 26u) + dq[qa], &quiet);
-        curv[k] = sat(mr(ck, dq0sq, 22u), &quiet); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
+        out->dy_rad_s[k] = sat(mr(hk, dq[0], 26u) + dq[qa], &quiet);
     }
 #undef SUM30
     return true;
@@ -317,19 +310,33 @@ static inline bool scale_recip(int32_t n, int32_t r, unsigned sh, int32_t *x)
     return fits(v);
 }
 
-/* Output k's commands: Lf^2 h = curv - H_k D^-1 bias, v = -Kp y - Kd dy, and w = v - Lf^2 h
- * (returned), all Q8.23, saturating quietly (*clipped). H_k D^-1 bias = g x1 + b_a / D_aa:
- * g (Q5.26) x x1 (Q8.23) = Q.49, plus inv_d (Q4.27) x b_a (Q9.22) = Q.49 (< 2^61 each). */
-static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_t curv, q5_26_t g, q8_23_t x1,
-                              q4_27_t inv_d, q9_22_t b_a, int *clipped)
+/* Output k's Lf^2 h = c dtheta1^2 - H_k D^-1 bias, Q8.23, saturating quietly (*clipped),
+ * H_k D^-1 bias = g x1 + b_a / D_aa. For |dtheta1| < 4 rad/s (sq27 = round(dtheta1^2 2^27),
+ * < 2^29; walking: < 3 rad/s) in one accumulation rounded once: c (Q9.22) x sq27 = Q.49
+ * (< 2^60), -g (Q5.26, |g| < 16) x x1 (Q8.23) = Q.49 (< 2^61), -inv_d (Q4.27) x b_a (Q9.22)
+ * = Q.49 (< 2^62): |sum| < 2^63. Beyond, c dtheta1^2 is formed first (Q8.23, dq0sq =
+ * round(dtheta1^2 2^23), saturating) and then the rest subtracted. */
+static inline q8_23_t lf2h_fast(int32_t c, int32_t sq27, q5_26_t g, q8_23_t x1, int32_t ninv_d, q9_22_t b_a,
+                                int *clipped)
 {
-    const int64_t l49 = mac(mul(g, x1), inv_d, b_a);
-    out->lf2h_rad_s2[k] = sat((int64_t)curv - rs(l49, 26u), clipped);
-    /* v = -Kp y - Kd dy: Q16.15 x Q2.29 = Q.44; 8 Kd (Q16.15) x Q5.26 = Q.44; < 2^61 each;
-     * -Kp and -8 Kd from ctl_prepare */
+    return sat(rs(mac(mac(mul(c, sq27), -g, x1), ninv_d, b_a), 26u), clipped);
+}
+static q8_23_t lf2h_wide(int32_t c, int32_t dq0, q5_26_t g, q8_23_t x1, q4_27_t inv_d, q9_22_t b_a, int *clipped)
+{
+    const int32_t dq0sq = sat(mr(dq0, dq0, 29u), clipped); /* Q8.23 */
+    const int32_t curv = sat(mr(c, dq0sq, 22u), clipped); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
+    return sat((int64_t)curv - rs(mac(mul(g, x1), inv_d, b_a), 26u), clipped);
+}
+
+/* Output k's v = -Kp y - Kd dy and w = v - Lf^2 h (returned), Q8.23, saturating quietly:
+ * Q16.15 x Q2.29 = Q.44; 8 Kd (Q16.15) x Q5.26 = Q.44; < 2^61 each; -Kp and -8 Kd from
+ * ctl_prepare. */
+static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_t lf2h, int *clipped)
+{
+    out->lf2h_rad_s2[k] = lf2h;
     const int64_t v44 = mac(mul(p->nkp, out->y_rad[k]), p->nkd8, out->dy_rad_s[k]);
     out->v_rad_s2[k] = sat(rs(v44, 21u), clipped);
-    return sub_sat(out->v_rad_s2[k], out->lf2h_rad_s2[k], clipped);
+    return sub_sat(out->v_rad_s2[k], lf2h, clipped);
 }
 
 /* built for the MCUs with -frename-registers (RV32: + -fschedule-insns -fsched-pressure),
@@ -338,10 +345,10 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
                        const ctl_trig_t *t, ctl_out_t *out)
 {
     const model_fx_params_t *mp = &p->model;
-    q8_23_t curv[2];
+    int32_t cc[2];
     int32_t be[3];
     ctl_diff_t td;
-    if (__builtin_expect(p->bad, 0) || __builtin_expect(!outputs(p, s, q, dq, out, curv), 0)) goto numeric;
+    if (__builtin_expect(p->bad, 0) || __builtin_expect(!outputs(p, s, q, dq, out, cc), 0)) goto numeric;
     trig_diff(t, &td);
     if (__builtin_expect(!bias(p, coriolis, t, &td, dq, be), 0)) goto numeric;
     /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3), Q.20: c^2 from the Q2.28 cosines x 4 (Q.30,
@@ -397,8 +404,18 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
      * drives them past Q8.23 and must not be a numeric fault. */
     int clipped = 0;
     q8_23_t w[2];
-    w[0] = command(p, out, 0, curv[0], g0, mb, mp->inv_d33, be[2], &clipped);
-    w[1] = command(p, out, 1, curv[1], g1, mb, mp->inv_d22, be[1], &clipped);
+    const int32_t dq0 = dq[0];
+    q8_23_t l0, l1;
+    if (__builtin_expect((uint32_t)dq0 + (1u << 28) < (1u << 29), 1)) { /* |dtheta1| < 4 rad/s */
+        const int32_t sq27 = lo32(rs(mul(dq0, dq0), 25u));
+        l0 = lf2h_fast(cc[0], sq27, g0, mb, p->ninv_d33, be[2], &clipped);
+        l1 = lf2h_fast(cc[1], sq27, g1, mb, p->ninv_d22, be[1], &clipped);
+    } else {
+        l0 = lf2h_wide(cc[0], dq0, g0, mb, mp->inv_d33, be[2], &clipped);
+        l1 = lf2h_wide(cc[1], dq0, g1, mb, mp->inv_d22, be[1], &clipped);
+    }
+    w[0] = command(p, out, 0, l0, &clipped);
+    w[1] = command(p, out, 1, l1, &clipped);
     if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) {
         out->u_nm[0] = 0;
         out->u_nm[1] = 0;

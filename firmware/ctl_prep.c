@@ -54,6 +54,8 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     p->p0_q20 = psat(rs(model->p0, 4u), &bad);
     p->a00_q56 = (int64_t)model->inv_d33 * ((int64_t)1 << 29) + ((int64_t)1 << 31); /* Q4.27 -> Q.56: < 2^60 */
     p->a11_q56 = -(int64_t)model->inv_d22 * ((int64_t)1 << 29) + ((int64_t)1 << 31);
+    p->ninv_d33 = psat(-(int64_t)model->inv_d33, &bad);
+    p->ninv_d22 = psat(-(int64_t)model->inv_d22, &bad);
     p->nkp = psat(-(int64_t)gains->kp_per_s2, &bad);
     p->nkd8 = psat(-(int64_t)gains->kd_per_s * 8, &bad);
     const int32_t sp2 = psat(mr(g->ds_dtheta1_per_rad, g->ds_dtheta1_per_rad, 26u), &bad); /* Q5.26 */
