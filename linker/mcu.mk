@@ -59,8 +59,9 @@ MCU_CFLAGS := $(WARN) $(INC) -Ihal/mcu -Itests/mcu -O2 -g -ffreestanding -fno-co
 # code generation of the law (firmware/ctl_fast.c; the same arithmetic, the PIL checks it bit
 # for bit): GCC's register renaming after allocation (~35 fewer moves a tick on the M4F), on
 # RV32 also the first scheduling pass with register-pressure awareness (fewer spills). Per
-# object rather than __attribute__((optimize)), which GCC documents as for debugging only.
-$(foreach v,m4f m4f-hw m3,$(MCU_BUILD)/$(v)/obj/firmware/ctl_fast.o): MCU_OBJ_CFLAGS := -frename-registers
+# object rather than __attribute__((optimize)), which GCC documents as for debugging only. -O3 on
+# Thumb-2: 16 instructions fewer a tick on the M4F (measured; the same arithmetic).
+$(foreach v,m4f m4f-hw m3,$(MCU_BUILD)/$(v)/obj/firmware/ctl_fast.o): MCU_OBJ_CFLAGS := -O3 -frename-registers
 $(MCU_BUILD)/rv32/obj/firmware/ctl_fast.o: MCU_OBJ_CFLAGS := -fschedule-insns -fsched-pressure -frename-registers
 # the drive link's protocol and policy (firmware/can_*.c) run once a tick outside fw_step: built
 # for size (-Os: 800 B less flash in the chip's control image, which holds the 16 KiB goal)
