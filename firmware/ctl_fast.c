@@ -134,9 +134,10 @@ _Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 56
 #define CTL_DOTS_ASM 1
 /* Thumb-2 (M3, M4F): the seven basis values stay in r2-r8, the weights come three at a time
  * (LDM), each accumulator starts from its offset (LDRD at a fixed distance from the advancing
- * weight pointer) and leaves by STRD: 12 instructions a set. GCC keeps the basis in stack
+ * weight pointer) and leaves as acc >> 30 (its low word: it fits, see outputs): 14
+ * instructions a set. GCC keeps the basis in stack
  * slots and reloads it per set. The same sums as the C below (PIL: bit for bit). */
-void ctl_dots6(const ctl_prep_t *p, const int32_t basis[7], int64_t acc[6]);
+void ctl_dots6(const ctl_prep_t *p, const int32_t basis[7], int32_t sum30[6]);
 #define DOT_SET(off)                                                                             \
     "ldrd r12, lr, [r0, #" #off "]\n\t"                                                           \
     "ldmia r0!, {r9, r10, r11}\n\t"                                                              \
@@ -145,7 +146,9 @@ void ctl_dots6(const ctl_prep_t *p, const int32_t basis[7], int64_t acc[6]);
     "smlal r12, lr, r9, r5\n\tsmlal r12, lr, r10, r6\n\tsmlal r12, lr, r11, r7\n\t"              \
     "ldr r9, [r0], #4\n\t"                                                                       \
     "smlal r12, lr, r9, r8\n\t"                                                                   \
-    "strd r12, lr, [r1], #8\n\t"
+    "lsr r12, r12, #30\n\t"                                                                       \
+    "orr r12, r12, lr, lsl #2\n\t"                                                                \
+    "str r12, [r1], #4\n\t"
 /* r0 = p (w0_rad at 0): at set m, r0 = p + 28 m and its offset off_q30[m % 2][m / 2] lies
  * 168 + 8 (3 (m % 2) + m / 2) - 28 m bytes on */
 __asm__(".section .text.ctl_dots6,\"ax\",%progbits\n\t"
@@ -174,98 +177,94 @@ static inline int64_t ctl_dot(const ctl_prep_t *p, const int32_t basis[7], int k
 }
 #endif
 
-/* a + b and a - b saturated to int32 (*bad set on overflow): the overflow flag of one
- * 32-bit add instead of an int64 sum and its fit test. On overflow the true sum has a's
- * sign (add: a, b of the same sign; sub: of opposite signs). */
-static inline int32_t add_sat(int32_t a, int32_t b, int *bad)
-{
-    int32_t r;
-    if (__builtin_expect(__builtin_add_overflow(a, b, &r), 0)) {
-        *bad = 1;
-        return a < 0 ? INT32_MIN : INT32_MAX;
-    }
-    return r;
-}
-static inline int32_t sub_sat(int32_t a, int32_t b, int *bad)
-{
-    int32_t r;
-    if (__builtin_expect(__builtin_sub_overflow(a, b, &r), 0)) {
-        *bad = 1;
-        return a < 0 ? INT32_MIN : INT32_MAX;
-    }
-    return r;
-}
+/* The law's range tests (not the commands', which saturate quietly): a model intermediate
+ * that does not fit its format ends the evaluation as CTL_ENUMERIC (u = 0, every output 0:
+ * ctl_law_fast's "numeric" exit), so a failed test needs no saturated value, only a branch
+ * to that exit. */
+
+/* x fits int32: its high word is its low word's sign */
+static inline bool fits(int64_t x) { return (int32_t)(x >> 32) == ((int32_t)(uint32_t)(uint64_t)x >> 31); }
 
 /* the low word of x (x known to fit int32) and the high word (floor(x / 2^32): always fits) */
 static inline int32_t lo32(int64_t x) { return (int32_t)(uint32_t)(uint64_t)x; }
 static inline int32_t hi32(int64_t x) { return (int32_t)(x >> 32); }
 #define HALF32 ((int64_t)1 << 31) /* the rounding half of a high word */
 
-/* 4 x (Q5.26 -> Q3.28), *bad set when |x| >= 8 (does not fit) */
-static inline int32_t x4_sat(int32_t x, int *bad)
+/* a - b (*r) in int32; false when it does not fit (one SUBS and the overflow flag) */
+static inline bool sub_ok(int32_t a, int32_t b, int32_t *r) { return !__builtin_sub_overflow(a, b, r); }
+static inline bool add_ok(int32_t a, int32_t b, int32_t *r) { return !__builtin_add_overflow(a, b, r); }
+
+/* a - b saturated to int32, *clipped set on overflow (the commands); on overflow the true
+ * difference has a's sign */
+static inline int32_t sub_sat(int32_t a, int32_t b, int *clipped)
 {
-    if (__builtin_expect(x > (INT32_MAX >> 2) || x < (INT32_MIN >> 2), 0)) {
-        *bad = 1;
-        return x < 0 ? INT32_MIN : INT32_MAX;
+    int32_t r;
+    if (__builtin_expect(__builtin_sub_overflow(a, b, &r), 0)) {
+        *clipped = 1;
+        return a < 0 ? INT32_MIN : INT32_MAX;
     }
-    return x * 4;
+    return r;
 }
 
-/* y, dy, h and the curvature term -b'' (s' dtheta1)^2 (Q8.23) of both outputs at the
- * phase s (the estimator's, fw_est: the same value as ctl_phase). b, h = -b' s' and
- * -b'' s'^2 are all three dot products with the degree-6 basis (ctl_prepare elevated
- * the derivative weights to degree 6). */
-static void outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out,
-                    q8_23_t curv[2], int *bad)
+/* 2 x (Q5.26 -> Q4.27) into *r; false when |x| >= 16 (does not fit) */
+static inline bool x2_ok(int32_t x, int32_t *r)
+{
+    *r = (int32_t)((uint32_t)x * 2u);
+    return x <= (INT32_MAX >> 1) && x >= (INT32_MIN >> 1);
+}
+
+/* y, dy, h and c = -b'' s'^2 (Q9.22, the curvature coefficient: Lf^2 h's term c dtheta1^2)
+ * of both outputs at the phase s (the estimator's, fw_est: the same value as ctl_phase).
+ * b, h = -b' s' and -b'' s'^2 are all three dot products with the degree-6 basis
+ * (ctl_prepare elevated the derivative weights to degree 6). */
+static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out,
+                    int32_t c[2])
 {
     out->s = s;
     int32_t basis[7];
     basis6(s, basis);
 #ifdef CTL_DOTS_ASM
-    int64_t acc[6];
-    ctl_dots6(p, basis, acc);
-#define SUM(k, j) acc[2 * (j) + (k)]
+    int32_t sum30[6];
+    ctl_dots6(p, basis, sum30);
+#define SUM30(k, j) sum30[2 * (j) + (k)]
 #else
-#define SUM(k, j) ctl_dot(p, basis, (k), (j))
+#define SUM30(k, j) lo32(ctl_dot(p, basis, (k), (j)) >> 30)
 #endif
-    /* theta1-dot^2, dy and the curvature term feed only the commands v and Lf^2 h: they
-     * saturate quietly like those (a stale rate at an impact sends them past their
-     * formats); the model intermediates below still flag a numeric fault. */
+    /* dy feeds only the commands v and Lf^2 h: it saturates quietly like those (a stale
+     * rate at an impact sends it past Q5.26); y is a model intermediate (numeric fault). */
     int quiet = 0;
-    /* dtheta1^2, Q8.23: round(dq^2 / 2^29) is fx_mulhr(2 dq, 4 dq) (the same value, one
-     * SMMULR on the M4F) while 4 dq fits, |dtheta1| < 8 rad/s (walking: < 3); beyond, the
-     * 64-bit product (from 16 rad/s on it saturates quietly) */
-    const int32_t dq0 = dq[0];
-    const int32_t dq0sq = __builtin_expect((uint32_t)dq0 + (1u << 29) < (1u << 30), 1) ? fx_mulhr(dq0 * 2, dq0 * 4)
-                                                                                        : sat(mr(dq0, dq0, 29u), &quiet);
 #pragma GCC unroll 2 /* straight-line (GCC and clang): measured 12 instructions fewer a tick on the M3 */
     for (int k = 0; k < 2; k++) {
         const int qa = (k == 0) ? 2 : 1; /* theta3 (torso), theta2 (swing) */
         /* each sum >> 30 fits int32: ctl_prepare keeps every weight within +-(2^31 - 2^10)
          * (CTL_W_MAX), and a sum is a convex combination of them up to the basis error
          * (sum B_i <= 2^30 + 2^7: at most 2^8 + 1 LSB beyond the weights' hull) */
-        const int32_t bk = lo32(SUM(k, 0) >> 30), hk = lo32(SUM(k, 1) >> 30), ck = lo32(SUM(k, 2) >> 30);
-        out->y_rad[k] = sub_sat(q[qa], bk, bad);
+        const int32_t bk = SUM30(k, 0), hk = SUM30(k, 1);
+        c[k] = SUM30(k, 2);
+        if (__builtin_expect(!sub_ok(q[qa], bk, &out->y_rad[k]), 0)) return false;
         out->h1_rad[k] = hk;
         /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52 rounded to Q5.26 (|.| < 2^37), + dq_a;
          * the same value as rounding (h dtheta1 + dq_a 2^26) / 2^26 (an exact multiple of
          * 2^26 adds after the rounding), without the second product */
-        out->dy_rad_s[k] = sat(mr(out->h1_rad[k], dq[0], 26u) + dq[qa], &quiet);
-        curv[k] = sat(mr(ck, dq0sq, 22u), &quiet); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
+        out->dy_rad_s[k] = sat(mr(hk, dq[0], 26u) + dq[qa], &quiet);
     }
-#undef SUM
+#undef SUM30
+    return true;
 }
 
 /* bias = C dq (eq 4, when coriolis) + G (eq 5), Q9.22 N m, summed in int64 and the row
  * saturated once. G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 rounded at 2^32 to
  * Q.20 (fx_mulhr; |.| < 2^29), then x 4 (exact) into Q9.22: 1/2 LSB of Q.20 = 4.8e-7 N m
  * per entry (negated constants from ctl_prepare). */
-static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const ctl_diff_t *td, const q5_26_t dq[3],
-                 int32_t b[3], int *bad)
+static bool bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const ctl_diff_t *td, const q5_26_t dq[3],
+                 int32_t b[3])
 {
     const model_fx_params_t *m = &p->model;
-    int64_t b1 = (int64_t)fx_mulhr(p->ng1c, t->sin_q[0]) * 4, b2 = (int64_t)fx_mulhr(m->g2c, t->sin_q[1]) * 4;
-    int64_t b3 = (int64_t)fx_mulhr(p->ng3c, t->sin_q[2]) * 4;
+    /* x 4 in 32 bits: |g c| <= 2^31 - 4 (ctl_prepare, CTL_G_MAX) keeps |round(g s / 2^32)| x 4
+     * inside int32 */
+    int32_t b1 = (int32_t)((uint32_t)fx_mulhr(p->ng1c, t->sin_q[0]) * 4u);
+    int32_t b2 = (int32_t)((uint32_t)fx_mulhr(m->g2c, t->sin_q[1]) * 4u);
+    int32_t b3 = (int32_t)((uint32_t)fx_mulhr(p->ng3c, t->sin_q[2]) * 4u);
     if (coriolis) {
         /* C dq = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2), k = d_c sin.
          * dq_i^2: Q5.26 x Q5.26 = Q.52 -> Q11.20 from the high word (|dq| < 32 rad/s, so
@@ -273,14 +272,18 @@ static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
          * k: Q6.25 x Q.30 (the Q2.28 sine x 4, exact) = Q.55 -> Q.23 (|k| < 2^29.1). */
         const int32_t w1 = fx_mulhr(dq[0], dq[0]), w2 = fx_mulhr(dq[1], dq[1]), w3 = fx_mulhr(dq[2], dq[2]);
         const int32_t k12 = fx_mulhr(m->d12c, td->s12 * 4), k13 = fx_mulhr(m->d13c, td->s13 * 4);
-        /* k dq^2: Q.23 x Q11.20 = Q.43 (< 2^59.1) -> Q9.22 */
-        b1 += rs(mac(mul(k13, w3), -k12, w2), 21u); /* |k12| < 2^30: -k12 fits */
-        b2 += mr(k12, w1, 21u);
-        b3 -= mr(k13, w1, 21u);
+        /* k dq^2: Q.23 x Q11.20 = Q.43 (< 2^59.1) -> Q9.22; each C dq entry and each row
+         * must fit (beyond +-512 N m: a numeric fault) */
+        const int64_t c1 = rs(mac(mul(k13, w3), -k12, w2), 21u); /* |k12| < 2^30: -k12 fits */
+        const int64_t c2 = mr(k12, w1, 21u), c3 = mr(k13, w1, 21u);
+        if (__builtin_expect(!(fits(c1) && fits(c2) && fits(c3)), 0)) return false;
+        if (__builtin_expect(!(add_ok(b1, lo32(c1), &b1) && add_ok(b2, lo32(c2), &b2) && sub_ok(b3, lo32(c3), &b3)), 0))
+            return false;
     }
-    b[0] = sat(b1, bad);
-    b[1] = sat(b2, bad);
-    b[2] = sat(b3, bad);
+    b[0] = b1;
+    b[1] = b2;
+    b[2] = b3;
+    return true;
 }
 
 /* x = n R 2^-sh rounded (half up) and saturated (n int32, R from ctl_recip, possibly
@@ -288,29 +291,52 @@ static void bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
  * Lf h near the gait) from the product's high word with 32-bit shifts: then |x| < 2^30
  * fits; for sh = 32 the rounding bit is the low word's top bit (exact half-up rounding),
  * for sh >= 33 the high word is rounded at bit sh - 33 (the truncated low word adds at
- * most 2^-(sh-32) LSB). Below 32 (a det far from the model's range) the 64-bit shift. */
-static inline int32_t scale_recip(int32_t n, int32_t r, unsigned sh, int *bad)
+ * most 2^-(sh-32) LSB). Below 32 (a det far from the model's range) the 64-bit shift.
+ * Returns false when x does not fit int32. */
+static inline bool scale_recip(int32_t n, int32_t r, unsigned sh, int32_t *x)
 {
     const int64_t p = mul(n, r);
     const int32_t hi = (int32_t)(p >> 32);
-    if (__builtin_expect(sh >= 33u, 1)) return (hi + (1 << (sh - 33u))) >> (sh - 32u);
-    if (sh == 32u) return hi + (int32_t)((uint32_t)(uint64_t)p >> 31);
-    return sat(rs(p, sh), bad);
+    if (__builtin_expect(sh >= 33u, 1)) {
+        *x = (hi + (1 << (sh - 33u))) >> (sh - 32u);
+        return true;
+    }
+    if (sh == 32u) {
+        *x = hi + (int32_t)((uint32_t)(uint64_t)p >> 31);
+        return true;
+    }
+    const int64_t v = rs(p, sh);
+    *x = lo32(v);
+    return fits(v);
 }
 
-/* Output k's commands: Lf^2 h = curv - H_k D^-1 bias, v = -Kp y - Kd dy, and w = v - Lf^2 h
- * (returned), all Q8.23, saturating quietly (*clipped). H_k D^-1 bias = g x1 + b_a / D_aa:
- * g (Q5.26) x x1 (Q8.23) = Q.49, plus inv_d (Q4.27) x b_a (Q9.22) = Q.49 (< 2^61 each). */
-static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_t curv, q5_26_t g, q8_23_t x1,
-                              q4_27_t inv_d, q9_22_t b_a, int *clipped)
+/* Output k's Lf^2 h = c dtheta1^2 - H_k D^-1 bias, Q8.23, saturating quietly (*clipped),
+ * H_k D^-1 bias = g x1 + b_a / D_aa. For |dtheta1| < 4 rad/s (sq27 = round(dtheta1^2 2^27),
+ * < 2^29; walking: < 3 rad/s) in one accumulation rounded once: c (Q9.22) x sq27 = Q.49
+ * (< 2^60), -g (Q5.26, |g| < 16) x x1 (Q8.23) = Q.49 (< 2^61), -inv_d (Q4.27) x b_a (Q9.22)
+ * = Q.49 (< 2^62): |sum| < 2^63. Beyond, c dtheta1^2 is formed first (Q8.23, dq0sq =
+ * round(dtheta1^2 2^23), saturating) and then the rest subtracted. */
+static inline q8_23_t lf2h_fast(int32_t c, int32_t sq27, q5_26_t g, q8_23_t x1, int32_t ninv_d, q9_22_t b_a,
+                                int *clipped)
 {
-    const int64_t l49 = mac(mul(g, x1), inv_d, b_a);
-    out->lf2h_rad_s2[k] = sat((int64_t)curv - rs(l49, 26u), clipped);
-    /* v = -Kp y - Kd dy: Q16.15 x Q2.29 = Q.44; 8 Kd (Q16.15) x Q5.26 = Q.44; < 2^61 each;
-     * -Kp and -8 Kd from ctl_prepare */
+    return sat(rs(mac(mac(mul(c, sq27), -g, x1), ninv_d, b_a), 26u), clipped);
+}
+static q8_23_t lf2h_wide(int32_t c, int32_t dq0, q5_26_t g, q8_23_t x1, q4_27_t inv_d, q9_22_t b_a, int *clipped)
+{
+    const int32_t dq0sq = sat(mr(dq0, dq0, 29u), clipped); /* Q8.23 */
+    const int32_t curv = sat(mr(c, dq0sq, 22u), clipped); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
+    return sat((int64_t)curv - rs(mac(mul(g, x1), inv_d, b_a), 26u), clipped);
+}
+
+/* Output k's v = -Kp y - Kd dy and w = v - Lf^2 h (returned), Q8.23, saturating quietly:
+ * Q16.15 x Q2.29 = Q.44; 8 Kd (Q16.15) x Q5.26 = Q.44; < 2^61 each; -Kp and -8 Kd from
+ * ctl_prepare. */
+static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_t lf2h, int *clipped)
+{
+    out->lf2h_rad_s2[k] = lf2h;
     const int64_t v44 = mac(mul(p->nkp, out->y_rad[k]), p->nkd8, out->dy_rad_s[k]);
     out->v_rad_s2[k] = sat(rs(v44, 21u), clipped);
-    return sub_sat(out->v_rad_s2[k], out->lf2h_rad_s2[k], clipped);
+    return sub_sat(out->v_rad_s2[k], lf2h, clipped);
 }
 
 /* built for the MCUs with -frename-registers (RV32: + -fschedule-insns -fsched-pressure),
@@ -319,15 +345,12 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
                        const ctl_trig_t *t, ctl_out_t *out)
 {
     const model_fx_params_t *mp = &p->model;
-    int bad = p->bad ? 1 : 0;
-    q8_23_t curv[2];
-    outputs(p, s, q, dq, out, curv, &bad);
-    out->u_nm[0] = 0;
-    out->u_nm[1] = 0;
+    int32_t cc[2];
     int32_t be[3];
     ctl_diff_t td;
+    if (__builtin_expect(p->bad, 0) || __builtin_expect(!outputs(p, s, q, dq, out, cc), 0)) goto numeric;
     trig_diff(t, &td);
-    bias(p, coriolis, t, &td, dq, be, &bad);
+    if (__builtin_expect(!bias(p, coriolis, t, &td, dq, be), 0)) goto numeric;
     /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3), Q.20: c^2 from the Q2.28 cosines x 4 (Q.30,
      * exact; |.| <= 2^30 + 12): Q.60 -> Q.28 (fx_mulhr, 1/2 LSB); -p (Q7.24) x c^2 (Q.28) =
      * Q.52 -> Q.20, accumulated on p0 in Q.20 (ctl_prepare; each term < 2^27: no wrap).
@@ -335,7 +358,7 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     const int32_t c12x = td.c12 * 4, c13x = td.c13 * 4; /* Q.30 */
     const int32_t c12sq = fx_mulhr(c12x, c12x), c13sq = fx_mulhr(c13x, c13x);
     const int32_t det = fx_mlahr(fx_mlahr(p->p0_q20, p->np12, c12sq), p->np13, c13sq); /* Q.20 */
-    if (det <= 0) return CTL_ENUMERIC;
+    if (__builtin_expect(det <= 0, 0)) goto numeric;
     unsigned ed = 0;
     const int32_t rd = ctl_recip((uint32_t)det, &ed); /* 1/det_raw = rd 2^-ed */
     /* cofactor terms, Q.25: Q4.27 constant x Q.30 cosine = Q.57 -> Q.25 (|.| < 2^29: the
@@ -345,58 +368,88 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     /* -ef - k3, -k2 - k3 (Q.25; |ef|, |cf| < 8 so |.| < 2^29: no overflow) */
     const int32_t n1 = p->nef_q25 + nk3, n2 = nk3 - k2;
     /* n(bias) = ef b1 + k2 b2 - k3 b3: Q.25 x Q9.22 = Q.47 (< 2^61) -> Q.19 */
-    const int64_t nb47 = mac(mac(mul(p->ef_q25, be[0]), k2, be[1]), nk3, be[2]);
-    const int32_t nb = sat(rs(nb47, 28u), &bad);
+    const int64_t nb47 = rs(mac(mac(mul(p->ef_q25, be[0]), k2, be[1]), nk3, be[2]), 28u);
+    if (__builtin_expect(!fits(nb47), 0)) goto numeric;
     /* x1 = n / det: n R 2^-ed 2^20 (det Q.20): Q.25 n -> Q2.29 and Q.19 nb -> Q8.23 both
      * need >> (ed - 24) */
-    const int32_t m1 = scale_recip(n1, rd, ed - 24u, &bad), m2 = scale_recip(n2, rd, ed - 24u, &bad);
-    const int32_t mb = scale_recip(nb, rd, ed - 24u, &bad);
-    /* g = h - e (Q5.26: e (Q.25) x 2 exactly, |e| < 16), then x 4 into Q3.28: |g| < 8, else
+    int32_t m1, m2, mb;
+    if (__builtin_expect(!(scale_recip(n1, rd, ed - 24u, &m1) && scale_recip(n2, rd, ed - 24u, &m2) &&
+                           scale_recip(lo32(nb47), rd, ed - 24u, &mb)),
+                         0))
+        goto numeric;
+    /* g = h - e (Q5.26: e (Q.25) x 2 exactly, |e| < 16), then x 2 into Q4.27: |g| < 16, else
      * a numeric fault (near the gait |g| < 5) */
-    const int32_t g0 = sub_sat(out->h1_rad[0], e13 * 2, &bad); /* Q5.26 */
-    const int32_t g1 = add_sat(out->h1_rad[1], e12 * 2, &bad);
-    const int32_t g0x = x4_sat(g0, &bad), g1x = x4_sat(g1, &bad); /* Q3.28 */
-    /* Lg Lf h, Q6.25: Q3.28 x Q2.29 = Q.57, its high word; the constants 1/D33 and -1/D22
-     * (Q4.27) enter at Q.57 with the rounding half (a00_q57, a11_q57; |.| < 2^61, and
+    int32_t g0, g1, g0x, g1x;
+    if (__builtin_expect(!(sub_ok(out->h1_rad[0], e13 * 2, &g0) && add_ok(out->h1_rad[1], e12 * 2, &g1) &&
+                           x2_ok(g0, &g0x) && x2_ok(g1, &g1x)),
+                         0))
+        goto numeric;
+    /* Lg Lf h, Q7.24: Q4.27 x Q2.29 = Q.56, its high word; the constants 1/D33 and -1/D22
+     * (Q4.27) enter at Q.56 with the rounding half (a00_q56, a11_q56; |.| < 2^61, and
      * |g m| < 2^62: the sum fits int64). One rounding per entry; every entry fits. */
-    int32_t(*a)[2] = out->lglfh;
-    a[0][0] = hi32(mac(p->a00_q57, g0x, m1));
-    a[0][1] = hi32(mac(p->a00_q57, g0x, m2));
-    a[1][0] = hi32(mac(HALF32, g1x, m1));
-    a[1][1] = hi32(mac(p->a11_q57, g1x, m2));
-    /* det: Q.50 products -> Q5.26. A difference of two int32 x int32 products never
+    const int32_t a00 = hi32(mac(p->a00_q56, g0x, m1)), a01 = hi32(mac(p->a00_q56, g0x, m2));
+    const int32_t a10 = hi32(mac(HALF32, g1x, m1)), a11 = hi32(mac(p->a11_q56, g1x, m2));
+    out->lglfh[0][0] = a00;
+    out->lglfh[0][1] = a01;
+    out->lglfh[1][0] = a10;
+    out->lglfh[1][1] = a11;
+    /* det: Q.48 products -> Q5.26. A difference of two int32 x int32 products never
      * overflows int64: a b <= 2^62 and c d >= -2^62 + 2^31, so |a b - c d| <= 2^63 - 2^31 */
-    const int64_t d50 = mul(a[0][0], a[1][1]) - mul(a[0][1], a[1][0]);
-    out->det_lglfh = sat(rs(d50, 24u), &bad);
+    const int64_t d26 = rs(mul(a00, a11) - mul(a01, a10), 22u);
+    if (__builtin_expect(!fits(d26), 0)) goto numeric;
+    const int32_t da = lo32(d26);
+    out->det_lglfh = da;
     /* Lf^2 h, v and w are commands, not model intermediates: like ctl_linearise they
      * saturate quietly (the torque limit then clips u); a single stale sample at an impact
      * drives them past Q8.23 and must not be a numeric fault. */
     int clipped = 0;
     q8_23_t w[2];
-    w[0] = command(p, out, 0, curv[0], g0, mb, mp->inv_d33, be[2], &clipped);
-    w[1] = command(p, out, 1, curv[1], g1, mb, mp->inv_d22, be[1], &clipped);
-    if (bad) return CTL_ENUMERIC;
-    const int32_t da = out->det_lglfh;
-    if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) return CTL_ESINGULAR;
-    /* u = A^-1 w by Cramer: numerators Q6.25 x Q8.23 = Q.48 (a difference of two int32
+    const int32_t dq0 = dq[0];
+    q8_23_t l0, l1;
+    if (__builtin_expect((uint32_t)dq0 + (1u << 28) < (1u << 29), 1)) { /* |dtheta1| < 4 rad/s */
+        const int32_t sq27 = lo32(rs(mul(dq0, dq0), 25u));
+        l0 = lf2h_fast(cc[0], sq27, g0, mb, p->ninv_d33, be[2], &clipped);
+        l1 = lf2h_fast(cc[1], sq27, g1, mb, p->ninv_d22, be[1], &clipped);
+    } else {
+        l0 = lf2h_wide(cc[0], dq0, g0, mb, mp->inv_d33, be[2], &clipped);
+        l1 = lf2h_wide(cc[1], dq0, g1, mb, mp->inv_d22, be[1], &clipped);
+    }
+    w[0] = command(p, out, 0, l0, &clipped);
+    w[1] = command(p, out, 1, l1, &clipped);
+    if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) {
+        out->u_nm[0] = 0;
+        out->u_nm[1] = 0;
+        return CTL_ESINGULAR;
+    }
+    /* u = A^-1 w by Cramer: numerators Q7.24 x Q8.23 = Q.47 (a difference of two int32
      * products: no overflow, see det above) -> Q.24 */
-    const int64_t n0 = mul(a[1][1], w[0]) - mul(a[0][1], w[1]);
-    const int64_t nn1 = mul(a[0][0], w[1]) - mul(a[1][0], w[0]);
-    const int32_t u0n = sat(rs(n0, 24u), &bad), u1n = sat(rs(nn1, 24u), &bad);
-    if (bad) { /* |numerator| >= 128 (|u| >= 128 / |det|: beyond any torque limit near the gait): the exact 64-bit division */
-        const int64_t den = (int64_t)da; /* Q.48 / Q.26 = Q.22 */
-        out->u_nm[0] = ctl_div_round_sat(n0, den);
-        out->u_nm[1] = ctl_div_round_sat(nn1, den);
+    const int64_t n0 = mul(a11, w[0]) - mul(a01, w[1]);
+    const int64_t nn1 = mul(a00, w[1]) - mul(a10, w[0]);
+    const int64_t u0n = rs(n0, 23u), u1n = rs(nn1, 23u);
+    if (__builtin_expect(!(fits(u0n) && fits(u1n)), 0)) {
+        /* |numerator| >= 128 (|u| >= 128 / |det|: beyond any torque limit near the gait):
+         * the exact 64-bit division */
+        out->u_nm[0] = ctl_div_round_sat(n0 * 2, da); /* Q.48 / Q.26 = Q.22 (|n| < 2^62: x 2 fits) */
+        out->u_nm[1] = ctl_div_round_sat(nn1 * 2, da);
         return CTL_OK;
     }
     unsigned ea = 0;
     const int32_t ra = ctl_recip((uint32_t)(da < 0 ? -da : da), &ea);
     const int32_t rs_a = da < 0 ? -ra : ra; /* 1 / det = rs_a 2^-ea; |rs_a| < 2^31 */
     /* u = n / det: Q.24 n R 2^-ea 2^26 -> Q9.22: >> (ea - 24) (32 or 33 for |det| in
-     * [0.25, 1), the gait's range: the high-word path); a saturated |u| >= 512 N m is
-     * clipped by ctl_saturate like any other */
-    int quiet = 0;
-    out->u_nm[0] = scale_recip(u0n, rs_a, ea - 24u, &quiet);
-    out->u_nm[1] = scale_recip(u1n, rs_a, ea - 24u, &quiet);
+     * [0.25, 1), the gait's range: the high-word path); a |u| >= 512 N m saturates (the
+     * sign of n / det) and is clipped by ctl_saturate like any other */
+    const int32_t n0q = lo32(u0n), n1q = lo32(u1n);
+    int32_t u0, u1;
+    if (__builtin_expect(!scale_recip(n0q, rs_a, ea - 24u, &u0), 0)) u0 = ((n0q < 0) != (rs_a < 0)) ? INT32_MIN : INT32_MAX;
+    if (__builtin_expect(!scale_recip(n1q, rs_a, ea - 24u, &u1), 0)) u1 = ((n1q < 0) != (rs_a < 0)) ? INT32_MIN : INT32_MAX;
+    out->u_nm[0] = u0;
+    out->u_nm[1] = u1;
     return CTL_OK;
+numeric: { /* every output 0 (s kept): nothing of a failed evaluation reaches the telemetry */
+    static const ctl_out_t zero = {0};
+    *out = zero;
+    out->s = s;
+    return CTL_ENUMERIC;
+}
 }

@@ -41,6 +41,9 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     if (m < 3 || m > GAIT_MAX_DEGREE) { p->bad = true; return; }
     p->degree = m;
     int bad = 0;
+    if (model->g1c > CTL_G_MAX || model->g1c < -CTL_G_MAX || model->g2c > CTL_G_MAX || model->g2c < -CTL_G_MAX ||
+        model->g3c > CTL_G_MAX || model->g3c < -CTL_G_MAX)
+        bad = 1; /* the law's G x 4 in 32 bits (ctl_fast.c bias) */
     p->ng1c = psat(-(int64_t)model->g1c, &bad);
     p->ng3c = psat(-(int64_t)model->g3c, &bad);
     p->ef_q25 = psat(rs(model->ef, 2u), &bad);
@@ -49,8 +52,10 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
     p->np12 = psat(-(int64_t)model->p12, &bad);
     p->np13 = psat(-(int64_t)model->p13, &bad);
     p->p0_q20 = psat(rs(model->p0, 4u), &bad);
-    p->a00_q57 = (int64_t)model->inv_d33 * ((int64_t)1 << 30) + ((int64_t)1 << 31); /* Q4.27 -> Q.57: < 2^61 */
-    p->a11_q57 = -(int64_t)model->inv_d22 * ((int64_t)1 << 30) + ((int64_t)1 << 31);
+    p->a00_q56 = (int64_t)model->inv_d33 * ((int64_t)1 << 29) + ((int64_t)1 << 31); /* Q4.27 -> Q.56: < 2^60 */
+    p->a11_q56 = -(int64_t)model->inv_d22 * ((int64_t)1 << 29) + ((int64_t)1 << 31);
+    p->ninv_d33 = psat(-(int64_t)model->inv_d33, &bad);
+    p->ninv_d22 = psat(-(int64_t)model->inv_d22, &bad);
     p->nkp = psat(-(int64_t)gains->kp_per_s2, &bad);
     p->nkd8 = psat(-(int64_t)gains->kd_per_s * 8, &bad);
     const int32_t sp2 = psat(mr(g->ds_dtheta1_per_rad, g->ds_dtheta1_per_rad, 26u), &bad); /* Q5.26 */
