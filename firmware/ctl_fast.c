@@ -291,7 +291,9 @@ static bool bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
  * Lf h near the gait) from the product's high word with 32-bit shifts: then |x| < 2^30
  * fits; for sh = 32 the rounding bit is the low word's top bit (exact half-up rounding),
  * for sh >= 33 the high word is rounded at bit sh - 33 (the truncated low word adds at
- * most 2^-(sh-32) LSB). Below 32 (a det far from the model's range) the 64-bit shift.
+ * most 2^-(sh-32) LSB); for sh = 31 the rounded 64-bit value, which always fits (the
+ * division by det Lg Lf h for 1 <= |det| < 2). Below 31 (a det far from the model's range)
+ * the 64-bit shift.
  * Returns false when x does not fit int32. */
 static inline bool scale_recip(int32_t n, int32_t r, unsigned sh, int32_t *x)
 {
@@ -303,6 +305,10 @@ static inline bool scale_recip(int32_t n, int32_t r, unsigned sh, int32_t *x)
     }
     if (sh == 32u) {
         *x = hi + (int32_t)((uint32_t)(uint64_t)p >> 31);
+        return true;
+    }
+    if (sh == 31u) { /* (p + 2^30) >> 31 always fits: |p| <= 2^31 (2^31 - 1) */
+        *x = lo32((p + ((int64_t)1 << 30)) >> 31);
         return true;
     }
     const int64_t v = rs(p, sh);
@@ -436,8 +442,8 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_2
     unsigned ea = 0;
     const int32_t ra = ctl_recip((uint32_t)(da < 0 ? -da : da), &ea);
     const int32_t rs_a = da < 0 ? -ra : ra; /* 1 / det = rs_a 2^-ea; |rs_a| < 2^31 */
-    /* u = n / det: Q.24 n R 2^-ea 2^26 -> Q9.22: >> (ea - 24) (32 or 33 for |det| in
-     * [0.25, 1), the gait's range: the high-word path); a |u| >= 512 N m saturates (the
+    /* u = n / det: Q.24 n R 2^-ea 2^26 -> Q9.22: >> (ea - 24) (31, 32 or 33 for |det| in
+     * [0.25, 2), the gaits' range: the 32-bit paths); a |u| >= 512 N m saturates (the
      * sign of n / det) and is clipped by ctl_saturate like any other */
     const int32_t n0q = lo32(u0n), n1q = lo32(u1n);
     int32_t u0, u1;
