@@ -149,7 +149,8 @@ typedef struct {
 } ctl_trig_t;
 
 void ctl_prepare(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *prep);
-void ctl_trig(const q2_29_t q_rad[3], ctl_trig_t *trig);
+/* inline: fw_step calls it every tick (no wrapper call) */
+static inline void ctl_trig(const q2_29_t q_rad[3], ctl_trig_t *trig) { fx_sincos3_q2_29(q_rad, trig->sin_q, trig->cos_q); }
 
 /* The HZD law (coriolis true) or CTC (false) in one pass: D^-1 B and D^-1 bias share the
  * cofactors, one reciprocal of det D and one of det Lg Lf h (normalised 32-bit divide plus

@@ -51,7 +51,6 @@ static inline int32_t ctl_recip(uint32_t x, unsigned *e)
     return (int32_t)(((int64_t)r0 << 14) + (((int64_t)r0 * (int64_t)e3) >> 30));
 }
 
-void ctl_trig(const q2_29_t q[3], ctl_trig_t *t) { fx_sincos3_q2_29(q, t->sin_q, t->cos_q); }
 
 /* sin and cos of theta1 - theta2 and theta1 - theta3 by the difference identities
  * sin(a - b) = sa cb - ca sb, cos(a - b) = ca cb + sa sb, in Q2.28: each product rounded at
