@@ -1,9 +1,11 @@
-/* ctl_fast_ops.h - the fixed-point helpers the fast law (ctl_fast.c) and its preparation (ctl_prep.c) share: rounded products, one-SMULL multiplies, int32 saturation */
+/* ctl_fast_ops.h - the fixed-point helpers the fast law (ctl_fast.c) and its preparation (ctl_prep.c) share: rounded products, one-SMULL multiplies, int32 saturation, the reciprocal */
 /* SPDX-License-Identifier: MIT */
 #ifndef CTL_FAST_OPS_H
 #define CTL_FAST_OPS_H
 
 #include <stdint.h>
+
+#include "fx_mulh.h"
 
 #if (-1 >> 1) != -1
 #error "the fast law needs an arithmetic right shift of negative integers"
@@ -57,6 +59,30 @@ static inline int32_t sat(int64_t x, int *bad)
         return hi < 0 ? INT32_MIN : INT32_MAX;
     }
     return lo;
+}
+
+/*
+ * 1/x for 0 < x < 2^31: returns R in (2^30 - 8, 2^31) and *e with 1/x = R 2^-*e, relative
+ * error < 7e-9 (always below). xh = x normalised to [2^30, 2^31); seed R0 = ((2^32 - 1) /
+ * (xh >> 15)) 2^14 = (2^61 / xh) (1 - delta), |delta| <= 2^-15 (one UDIV); one Newton step
+ * R0 (1 + d), d = 1 - xh R0 / 2^61 = delta, in rounded high-word products (fx_mulh.h):
+ * t = round(xh R0 / 2^32) = 2^29 (1 - delta) + e1 (|e1| <= 1/2), d8 = 8 (2^29 - t), and
+ * R = R0 + round(R0 d8 / 2^32) - 3 = (2^61 / xh) (1 - delta^2) - R0 e1 / 2^29 + e2 - 3:
+ * the terms are <= 2, <= 2 and <= 1/2 LSB, so R lies in [2^61 / xh - 7.5, 2^61 / xh - 0.5]
+ * (below 2^31 for every xh; the - 3 keeps it there).
+ */
+static inline int32_t ctl_recip(uint32_t x, unsigned *e)
+{
+    const unsigned n = (unsigned)__builtin_clz(x); /* x > 0: n in [1, 31] */
+    const int32_t xh = (int32_t)(x << (n - 1u));   /* [2^30, 2^31) */
+    const int32_t r0 = (int32_t)(0xFFFFFFFFu / ((uint32_t)xh >> 15)); /* (2^16, 2^17) */
+    const int32_t R0 = r0 * 16384;                 /* (2^30, 2^31) */
+    const int32_t t = fx_mulhr(xh, R0);            /* 2^29 (1 - delta) + e1 */
+    const int32_t d8 = ((1 << 29) - t) * 8;        /* |.| <= 2^17 + 4 */
+    *e = 62u - n;
+    /* R0 + round(R0 d8 / 2^32) may reach 2^31 + 2 (it wraps in fx_mlahr); the sum - 3 is
+     * below 2^31 (the bound above), so modulo 2^32 it is the right value */
+    return (int32_t)((uint32_t)fx_mlahr(R0, R0, d8) - 3u);
 }
 
 #endif /* CTL_FAST_OPS_H */

@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include "ctl.h"
+#include "ctl_fast_ops.h"
 #include "gaits.h"
 #include "model.h"
 #include "model_fx.h"
@@ -343,6 +344,35 @@ static void test_numeric_fault_returns_zero_outputs(void **state)
     assert_memory_equal(&out, &zero, sizeof out);
 }
 
+/* ctl_recip (ctl_fast_ops.h) against its stated bound: R 2^-e = 1/x with R in
+ * [2^61 / xh - 7.5, 2^61 / xh - 0.5] (xh = x normalised to [2^30, 2^31), e = 62 - clz(x)),
+ * so R < 2^31 always and the relative error is below 7e-9; checked in long double at both
+ * ends of every binade, around every power of two and at 10^6 random x. */
+static void check_recip(uint32_t x)
+{
+    unsigned e = 0;
+    const int32_t r = ctl_recip(x, &e);
+    const unsigned n = (unsigned)__builtin_clz(x);
+    assert_int_equal(e, 62u - n);
+    const long double xh = (long double)(x << (n - 1u)), want = ldexpl(1.0L, 61) / xh;
+    assert_true(r > 0);
+    assert_true((long double)r >= want - 7.5L && (long double)r <= want - 0.5L);
+}
+static void test_recip_within_its_bound(void **state)
+{
+    (void)state;
+    for (unsigned b = 0; b < 31; b++) {
+        const uint32_t p = 1u << b;
+        for (uint32_t d = 0; d < 64; d++) {
+            check_recip(p + d);
+            if (p > d + 1) check_recip(p - 1 - d);
+        }
+    }
+    check_recip(0x7FFFFFFFu);
+    srand(777);
+    for (int k = 0; k < 1000000; k++) check_recip(1u + ((((uint32_t)rand() << 16) ^ (uint32_t)rand()) & 0x7FFFFFFEu));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -354,6 +384,7 @@ int main(void)
         cmocka_unit_test(test_out_of_range_command_saturates_instead_of_faulting),
         cmocka_unit_test(test_trig_matches_single_angle_trig),
         cmocka_unit_test(test_numeric_fault_returns_zero_outputs),
+        cmocka_unit_test(test_recip_within_its_bound),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
