@@ -34,24 +34,6 @@
 #include "ctl_fast_ops.h"
 #include "fx_mulh.h"
 
-/*
- * 1/x for 0 < x < 2^31: returns R in (2^30, 2^31) and *e with 1/x = R 2^-*e, relative
- * error < 3e-9 (always below). xh = x normalised to [2^30, 2^31); seed r0 = (2^32 - 1) /
- * (xh >> 15) ~ 2^47 / xh to 2^-15 (one UDIV); one Newton step r0 (2 - xh r0 / 2^47)
- * squares that error to 2^-30; the truncations add < 2 LSB of R.
- */
-static inline int32_t ctl_recip(uint32_t x, unsigned *e)
-{
-    const unsigned n = (unsigned)__builtin_clz(x); /* x > 0: n in [1, 31] */
-    const int32_t xh = (int32_t)(x << (n - 1u));   /* [2^30, 2^31) */
-    const int32_t r0 = (int32_t)(0xFFFFFFFFu / ((uint32_t)xh >> 15));
-    const int64_t er = ((int64_t)1 << 47) - (int64_t)xh * (int64_t)r0; /* [-2^32.1, 2^31] */
-    const int32_t e3 = (int32_t)(er >> 3);
-    *e = 62u - n;
-    return (int32_t)(((int64_t)r0 << 14) + (((int64_t)r0 * (int64_t)e3) >> 30));
-}
-
-
 /* sin and cos of theta1 - theta2 and theta1 - theta3 by the difference identities
  * sin(a - b) = sa cb - ca sb, cos(a - b) = ca cb + sa sb, in Q2.28: each product rounded at
  * 2^32 (fx_mulh.h: Q1.30 x Q1.30 = Q.60 -> Q.28; one instruction each on the M4F). Error:
