@@ -89,17 +89,21 @@ static inline void basis6(q1_30_t s, int32_t B[7])
     OPAQUE(s1); /* GCC 12 knows s > 0 here and widens S s1 as signed: umull + mla */
     const uint32_t t1 = (uint32_t)ONE30 - s1, S = s1 << 2, T = 0u - S;
     const uint32_t u = umh(S, T);                    /* Q.32 */
-    const uint32_t s2 = umh(S, s1), t2 = umh(T, t1); /* Q1.30 */
-    const uint32_t s4 = umh(s2 << 2, s2), t4 = umh(t2 << 2, t2);
-    const uint32_t u2 = umh(u << 1, u << 1);         /* Q.34 */
+    /* the products whose scaled operands are below 2^31 as signed ones (fx_mulhr: the same
+     * value, round(a b / 2^32) ties up, for a, b >= 0; one SMMULR on the M4F): a x 4b = 2a x 2b */
+    const int32_t s1x = (int32_t)(s1 * 2u), t1x = (int32_t)(t1 * 2u); /* < 2^31 */
+    const uint32_t s2 = (uint32_t)fx_mulhr(s1x, s1x), t2 = (uint32_t)fx_mulhr(t1x, t1x); /* Q1.30 */
+    const int32_t s2x = (int32_t)(s2 * 2u), t2x = (int32_t)(t2 * 2u); /* s^2, t^2 <= 2^30 - 2 */
+    const uint32_t s4 = (uint32_t)fx_mulhr(s2x, s2x), t4 = (uint32_t)fx_mulhr(t2x, t2x);
+    const uint32_t u2 = umh(u << 1, u << 1);         /* Q.34 (u = 2^30 at s = 1/2: unsigned) */
     const uint64_t p2 = (uint64_t)u2 * t2, p3 = (uint64_t)u2 * u, p4 = (uint64_t)u2 * s2;
-    B[0] = (int32_t)umh(t4 << 2, t2);
-    B[1] = (int32_t)(6u * umh(u, t4));
+    B[0] = fx_mulhr((int32_t)(t4 * 2u), t2x);
+    B[1] = (int32_t)(6u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)t4));
     B[2] = (int32_t)(15u * (((uint32_t)(p2 >> 32) + 2u) >> 2));
     B[3] = (int32_t)(20u * (((uint32_t)(p3 >> 32) + 8u) >> 4));
     B[4] = (int32_t)(15u * (((uint32_t)(p4 >> 32) + 2u) >> 2));
-    B[5] = (int32_t)(6u * umh(u, s4));
-    B[6] = (int32_t)umh(s4 << 2, s2);
+    B[5] = (int32_t)(6u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)s4));
+    B[6] = fx_mulhr((int32_t)(s4 * 2u), s2x);
 }
 
 /* The six Bezier sums of a tick, raw: acc[m] = off + sum_i w[i] B_i for the weight sets in
