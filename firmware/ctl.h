@@ -152,12 +152,32 @@ void ctl_prepare(const gait_fx_t *gait, const model_fx_params_t *model, const ct
 /* inline: fw_step calls it every tick (no wrapper call) */
 static inline void ctl_trig(const q2_29_t q_rad[3], ctl_trig_t *trig) { fx_sincos3_q2_29(q_rad, trig->sin_q, trig->cos_q); }
 
+/* The state the law reads: q, dq and the phase s = ctl_phase(gait, q[0]) (the estimator's,
+ * fw_est_t: it holds one as its q_rad, dq_rad_s, s). One pointer instead of three arguments
+ * (fewer stack arguments a tick). */
+typedef struct {
+    q2_29_t q_rad[3];
+    q5_26_t dq_rad_s[3];
+    q1_30_t s;
+} ctl_state_t;
+
+static inline ctl_state_t ctl_state(const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], q1_30_t s)
+{
+    ctl_state_t x;
+    for (int i = 0; i < 3; i++) {
+        x.q_rad[i] = q_rad[i];
+        x.dq_rad_s[i] = dq_rad_s[i];
+    }
+    x.s = s;
+    return x;
+}
+
 /* The HZD law (coriolis true) or CTC (false) in one pass: D^-1 B and D^-1 bias share the
  * cofactors, one reciprocal of det D and one of det Lg Lf h (normalised 32-bit divide plus
  * a Newton step, relative error < 4e-9), the Bezier basis shared by both outputs.
- * s is the phase ctl_phase(gait, q_rad[0]) (the estimator's fw_est_t.s: the same value).
+ * x->s is the phase ctl_phase(gait, x->q_rad[0]) (the estimator's fw_est_t.s: the same value).
  * Same outputs, error codes and accuracy bounds as ctl_hzd / ctl_ctc. */
-ctl_err_t ctl_law_fast(const ctl_prep_t *prep, bool coriolis, q1_30_t s, const q2_29_t q_rad[3],
-                       const q5_26_t dq_rad_s[3], const ctl_trig_t *trig, ctl_out_t *out);
+ctl_err_t ctl_law_fast(const ctl_prep_t *prep, bool coriolis, const ctl_state_t *x, const ctl_trig_t *trig,
+                       ctl_out_t *out);
 
 #endif /* CTL_H */

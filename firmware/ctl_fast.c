@@ -332,9 +332,11 @@ static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_
 
 /* built for the MCUs with -frename-registers (RV32: + -fschedule-insns -fsched-pressure),
  * linker/mcu.mk: the same arithmetic, ~35 fewer register moves a tick on the M4F */
-ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3],
-                       const ctl_trig_t *t, ctl_out_t *out)
+ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const ctl_state_t *x, const ctl_trig_t *t, ctl_out_t *out)
 {
+    const q2_29_t *q = x->q_rad;
+    const q5_26_t *dq = x->dq_rad_s;
+    const q1_30_t s = x->s;
     const model_fx_params_t *mp = &p->model;
     int32_t cc[2];
     int32_t be[3];

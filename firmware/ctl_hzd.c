@@ -112,7 +112,8 @@ static ctl_err_t law(const gait_fx_t *gait, const model_fx_params_t *model, cons
     ctl_prepare(gait, model, gains, &prep);
     ctl_trig_t t;
     ctl_trig(q_rad, &t);
-    return ctl_law_fast(&prep, coriolis, ctl_phase(gait, q_rad[0]), q_rad, dq_rad_s, &t, out);
+    const ctl_state_t x = ctl_state(q_rad, dq_rad_s, ctl_phase(gait, q_rad[0]));
+    return ctl_law_fast(&prep, coriolis, &x, &t, out);
 }
 
 ctl_err_t ctl_hzd(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,

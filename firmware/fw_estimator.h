@@ -9,15 +9,21 @@
 
 #include "../hal/hal.h"
 #include "../model/fx.h"
+#include "ctl.h"
 #include "gait.h"
 
 typedef struct {
     /* stance_leg .. swaps in the order of fw_telemetry_t's stance_leg .. stance_swaps
      * (fw_step copies them as one block; static assertions in fw.c) */
     int32_t stance_leg;       /* HAL_LEG_A or HAL_LEG_B */
-    q2_29_t q_rad[3];         /* (theta1, theta2, theta3) */
-    q5_26_t dq_rad_s[3];
-    q1_30_t s;                /* phase of q (clamped) */
+    union {                   /* the law's ctl_state_t, x, and its fields by name */
+        ctl_state_t x;
+        struct {
+            q2_29_t q_rad[3]; /* (theta1, theta2, theta3) */
+            q5_26_t dq_rad_s[3];
+            q1_30_t s;        /* phase of q (clamped) */
+        };
+    };
     uint32_t swaps;
     uint32_t contact_ticks;   /* consecutive ticks the swing foot's switch read true */
 } fw_est_t;

@@ -167,7 +167,8 @@ int main(int argc, char **argv)
             ctl_trig_t tr;
             ctl_out_t out;
             ctl_trig(qf[i % NSTATES], &tr);
-            (void)ctl_law_fast(&prep, true, sf[i % NSTATES], qf[i % NSTATES], dqf[i % NSTATES], &tr, &out);
+            const ctl_state_t x = ctl_state(qf[i % NSTATES], dqf[i % NSTATES], sf[i % NSTATES]);
+            (void)ctl_law_fast(&prep, true, &x, &tr, &out);
             sink += out.u_nm[0];
         }
         t_law[r] = (now_ns() - t0) / iters;

@@ -259,8 +259,9 @@ static void test_fast_law_bezier_matches_bernstein_reference(void **state)
         ctl_trig_t t;
         ctl_trig(q, &t);
         ctl_out_t o0, o1;
-        (void)ctl_law_fast(&prep, false, s_fx, q, dq0, &t, &o0);
-        (void)ctl_law_fast(&prep, false, s_fx, q, dq1, &t, &o1);
+        const ctl_state_t x0 = ctl_state(q, dq0, s_fx), x1 = ctl_state(q, dq1, s_fx);
+        (void)ctl_law_fast(&prep, false, &x0, &t, &o0);
+        (void)ctl_law_fast(&prep, false, &x1, &t, &o1);
         for (int k = 0; k < 2; k++) {
             double b, db, d2b, lo = a[k][0], hi = a[k][0];
             ref_bezier(a[k], m, s, &b, &db, &d2b);

@@ -340,7 +340,8 @@ static void test_numeric_fault_returns_zero_outputs(void **state)
     ctl_trig(q, &t);
     const q5_26_t dq_slow[3] = {FX_Q5_26(1.0), 0, 0};
     memset(&out, 0x5A, sizeof out);
-    assert_int_equal(ctl_law_fast(&prep, true, s, q, dq_slow, &t, &out), CTL_ENUMERIC);
+    const ctl_state_t x = ctl_state(q, dq_slow, s);
+    assert_int_equal(ctl_law_fast(&prep, true, &x, &t, &out), CTL_ENUMERIC);
     assert_memory_equal(&out, &zero, sizeof out);
 }
 
