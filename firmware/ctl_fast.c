@@ -75,16 +75,11 @@ static inline uint32_t umh(uint32_t a, uint32_t b)
  * is the same value as one operand scaled by 2^k rounded at 2^32, and for 0 < s < 1 the
  * scaled operands fit uint32: S = 4 s, T = 4 t = 2^32 - S (< 2^32), 4 s^2, 4 t^2 (s^2, t^2 <=
  * 2^30 - 2), 2 u (u <= 2^30), 4 s^4, 4 t^4; round(p / 2^34) = (hi + 2) >> 2 and round(p /
- * 2^36) = (hi + 8) >> 4 for p = hi 2^32 + lo. The ends s = 0, s = 1 (where 4 s or 4 t is
- * 2^32) are the exact unit vectors those formulas give there; s is clamped to [0, 1]
- * (ctl_phase, fw_est). */
+ * 2^36) = (hi + 8) >> 4 for p = hi 2^32 + lo. For 0 < s < 1 only (returned doubled, Q.31:
+ * the dot kernel's sums are then high words); the ends s = 0, s = 1 (the unit vectors) are
+ * taken by the caller (outputs); s is clamped to [0, 1] (ctl_phase, fw_est). */
 static inline void basis6(q1_30_t s, int32_t B[7])
 {
-    if (__builtin_expect(s <= 0 || s >= ONE30, 0)) {
-        for (int i = 0; i < 7; i++) B[i] = 0;
-        B[s <= 0 ? 0 : 6] = ONE30;
-        return;
-    }
     uint32_t s1 = (uint32_t)s;
     OPAQUE(s1); /* GCC 12 knows s > 0 here and widens S s1 as signed: umull + mla */
     const uint32_t t1 = (uint32_t)ONE30 - s1, S = s1 << 2, T = 0u - S;
@@ -97,21 +92,24 @@ static inline void basis6(q1_30_t s, int32_t B[7])
     const uint32_t s4 = (uint32_t)fx_mulhr(s2x, s2x), t4 = (uint32_t)fx_mulhr(t2x, t2x);
     const uint32_t u2 = umh(u << 1, u << 1);         /* Q.34 (u = 2^30 at s = 1/2: unsigned) */
     const uint64_t p2 = (uint64_t)u2 * t2, p3 = (uint64_t)u2 * u, p4 = (uint64_t)u2 * s2;
-    B[0] = fx_mulhr((int32_t)(t4 * 2u), t2x);
-    B[1] = (int32_t)(6u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)t4));
-    B[2] = (int32_t)(15u * (((uint32_t)(p2 >> 32) + 2u) >> 2));
-    B[3] = (int32_t)(20u * (((uint32_t)(p3 >> 32) + 8u) >> 4));
-    B[4] = (int32_t)(15u * (((uint32_t)(p4 >> 32) + 2u) >> 2));
-    B[5] = (int32_t)(6u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)s4));
-    B[6] = fx_mulhr((int32_t)(s4 * 2u), s2x);
+    /* 2 B_i (Q.31; B_i < 1 for 0 < s < 1, so 2 B_i < 2^31): the factor 2 with the binomial */
+    B[0] = (int32_t)(2u * (uint32_t)fx_mulhr((int32_t)(t4 * 2u), t2x));
+    B[1] = (int32_t)(12u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)t4));
+    B[2] = (int32_t)(30u * (((uint32_t)(p2 >> 32) + 2u) >> 2));
+    B[3] = (int32_t)(40u * (((uint32_t)(p3 >> 32) + 8u) >> 4));
+    B[4] = (int32_t)(30u * (((uint32_t)(p4 >> 32) + 2u) >> 2));
+    B[5] = (int32_t)(12u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)s4));
+    B[6] = (int32_t)(2u * (uint32_t)fx_mulhr((int32_t)(s4 * 2u), s2x));
 }
 
-/* The six Bezier sums of a tick, raw: acc[m] = off + sum_i w[i] B_i for the weight sets in
- * memory order m = (w0 k0, w0 k1, w1 k0, w1 k1, w2 k0, w2 k1), off = c 2^30 + 2^29 (the set's
- * offset and the rounding half: ctl_prepare), so acc >> 30 = c + sum_i w[i] B_i / 2^30
- * rounded half up. |off| < 2^61, |w| < 2^31, sum B_i <= 2^30 + 2^7: |acc| < 2^62. */
-#define DOT_OFF_BYTES 168 /* offsetof(ctl_prep_t, off_q30), w0_rad at 0: asserted below */
-_Static_assert(offsetof(ctl_prep_t, w0_rad) == 0 && offsetof(ctl_prep_t, off_q30) == DOT_OFF_BYTES, "dot kernel layout");
+/* The six Bezier sums of a tick: the high word of acc[m] = off + sum_i w[i] B_i for the weight
+ * sets in memory order m = (w0 k0, w0 k1, w1 k0, w1 k1, w2 k0, w2 k1), with the weights and
+ * the basis both doubled (w = 2 (alpha_i - c), B = 2 B_i) and off = c 2^32 + 2^31 (the set's
+ * offset and the rounding half: ctl_prepare), so hi(acc) = c + round(sum_i (alpha_i - c)
+ * B_i / 2^30), half up: the same value as (c 2^30 + 2^29 + sum (alpha_i - c) B_i) >> 30.
+ * |c|, |alpha_i - c| < 2^30 (ctl_prepare), sum B_i <= 2^30 + 2^7: |acc| < 2^62 + 2^62.2. */
+#define DOT_OFF_BYTES 168 /* offsetof(ctl_prep_t, off_hw), w0_rad at 0: asserted below */
+_Static_assert(offsetof(ctl_prep_t, w0_rad) == 0 && offsetof(ctl_prep_t, off_hw) == DOT_OFF_BYTES, "dot kernel layout");
 _Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 56 &&
                    offsetof(ctl_prep_t, w2_rad) - offsetof(ctl_prep_t, w0_rad) == 112,
                "dot kernel layout");
@@ -119,8 +117,7 @@ _Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 56
 #define CTL_DOTS_ASM 1
 /* Thumb-2 (M3, M4F): the seven basis values stay in r2-r8, the weights come three at a time
  * (LDM), each accumulator starts from its offset (LDRD at a fixed distance from the advancing
- * weight pointer) and leaves as acc >> 30 (its low word: it fits, see outputs): 14
- * instructions a set. GCC keeps the basis in stack
+ * weight pointer) and leaves as its high word: 12 instructions a set. GCC keeps the basis in stack
  * slots and reloads it per set. The same sums as the C below (PIL: bit for bit). */
 void ctl_dots6(const ctl_prep_t *p, const int32_t basis[7], int32_t sum30[6]);
 #define DOT_SET(off)                                                                             \
@@ -131,10 +128,8 @@ void ctl_dots6(const ctl_prep_t *p, const int32_t basis[7], int32_t sum30[6]);
     "smlal r12, lr, r9, r5\n\tsmlal r12, lr, r10, r6\n\tsmlal r12, lr, r11, r7\n\t"              \
     "ldr r9, [r0], #4\n\t"                                                                       \
     "smlal r12, lr, r9, r8\n\t"                                                                   \
-    "lsr r12, r12, #30\n\t"                                                                       \
-    "orr r12, r12, lr, lsl #2\n\t"                                                                \
-    "str r12, [r1], #4\n\t"
-/* r0 = p (w0_rad at 0): at set m, r0 = p + 28 m and its offset off_q30[m % 2][m / 2] lies
+    "str lr, [r1], #4\n\t"
+/* r0 = p (w0_rad at 0): at set m, r0 = p + 28 m and its offset off_hw[m % 2][m / 2] lies
  * 168 + 8 (3 (m % 2) + m / 2) - 28 m bytes on */
 __asm__(".section .text.ctl_dots6,\"ax\",%progbits\n\t"
         ".syntax unified\n\t.thumb\n\t.align 2\n\t"
@@ -158,7 +153,7 @@ __asm__(".section .text.ctl_dots6,\"ax\",%progbits\n\t"
 static inline int64_t ctl_dot(const ctl_prep_t *p, const int32_t basis[7], int k, int j)
 {
     const int32_t *w = (j == 0) ? p->w0_rad[k] : (j == 1) ? p->w1_rad[k] : p->w2_rad[k];
-    return CTL_DOT7(w, p->off_q30[k][j]);
+    return CTL_DOT7(w, p->off_hw[k][j]);
 }
 #endif
 
@@ -198,6 +193,19 @@ static inline bool x2_ok(int32_t x, int32_t *r)
     return x <= (INT32_MAX >> 1) && x >= (INT32_MIN >> 1);
 }
 
+/* The six sums at the ends of the step (s = 0: B = e0, s = 1: B = e6; 2 B_i = 2^31 does not
+ * fit the kernel's operands): c + (alpha_i - c), i.e. hi(off) + w_i / 2 (w_i is even), the
+ * value the sums take there. */
+static void __attribute__((noinline)) ends(const ctl_prep_t *p, q1_30_t s, int32_t sum30[6])
+{
+    const int i = s <= 0 ? 0 : GAIT_MAX_DEGREE;
+    for (int k = 0; k < 2; k++) {
+        sum30[k] = hi32(p->off_hw[k][0]) + p->w0_rad[k][i] / 2;
+        sum30[2 + k] = hi32(p->off_hw[k][1]) + p->w1_rad[k][i] / 2;
+        sum30[4 + k] = hi32(p->off_hw[k][2]) + p->w2_rad[k][i] / 2;
+    }
+}
+
 /* y, dy, h and c = -b'' s'^2 (Q9.22, the curvature coefficient: Lf^2 h's term c dtheta1^2)
  * of both outputs at the phase s (the estimator's, fw_est: the same value as ctl_phase).
  * b, h = -b' s' and -b'' s'^2 are all three dot products with the degree-6 basis
@@ -207,13 +215,25 @@ static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
 {
     out->s = s;
     int32_t basis[7];
-    basis6(s, basis);
 #ifdef CTL_DOTS_ASM
     int32_t sum30[6];
-    ctl_dots6(p, basis, sum30);
+    if (__builtin_expect(s > 0 && s < ONE30, 1)) {
+        basis6(s, basis);
+        ctl_dots6(p, basis, sum30);
+    } else {
+        ends(p, s, sum30);
+    }
 #define SUM30(k, j) sum30[2 * (j) + (k)]
 #else
-#define SUM30(k, j) lo32(ctl_dot(p, basis, (k), (j)) >> 30)
+    int32_t sum30[6];
+    if (__builtin_expect(s > 0 && s < ONE30, 1)) {
+        basis6(s, basis);
+        for (int j = 0; j < 3; j++)
+            for (int k = 0; k < 2; k++) sum30[2 * j + k] = hi32(ctl_dot(p, basis, k, j));
+    } else {
+        ends(p, s, sum30);
+    }
+#define SUM30(k, j) sum30[2 * (j) + (k)]
 #endif
     /* dy feeds only the commands v and Lf^2 h: it saturates quietly like those (a stale
      * rate at an impact sends it past Q5.26); y is a model intermediate (numeric fault). */
@@ -221,9 +241,6 @@ static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
 #pragma GCC unroll 2 /* straight-line (GCC and clang): measured 12 instructions fewer a tick on the M3 */
     for (int k = 0; k < 2; k++) {
         const int qa = (k == 0) ? 2 : 1; /* theta3 (torso), theta2 (swing) */
-        /* each sum >> 30 fits int32: ctl_prepare keeps every weight within +-(2^31 - 2^10)
-         * (CTL_W_MAX), and a sum is a convex combination of them up to the basis error
-         * (sum B_i <= 2^30 + 2^7: at most 2^8 + 1 LSB beyond the weights' hull) */
         const int32_t bk = SUM30(k, 0), hk = SUM30(k, 1);
         c[k] = SUM30(k, 2);
         if (__builtin_expect(!sub_ok(q[qa], bk, &out->y_rad[k]), 0)) return false;

@@ -83,18 +83,24 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
             p->w2_rad[k][i] = psat(-mr(d2m, sp2, 27u), &bad);
         }
         int32_t *w[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
-        for (int j = 0; j < 3; j++) /* the margin the law's sums rely on (ctl_fast.c outputs) */
-            for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++)
-                if (w[j][i] > CTL_W_MAX || w[j][i] < -CTL_W_MAX) bad = 1;
-        for (int j = 0; j < 3; j++) { /* offset c = floor((max + min) / 2): |w_i - c| < 2^31 */
+        for (int j = 0; j < 3; j++) { /* offset c = floor((max + min) / 2) */
             int32_t lo = w[j][0], hi = w[j][0];
             for (int32_t i = 1; i <= GAIT_MAX_DEGREE; i++) {
                 lo = w[j][i] < lo ? w[j][i] : lo;
                 hi = w[j][i] > hi ? w[j][i] : hi;
             }
+            /* the dot kernel's sums are high words (ctl_fast.c): it needs |c| < 2^30 and
+             * |w_i - c| < 2^30 (w stored doubled; a gait of angles within +-2 rad, rates
+             * within +-16 rad/s, curvatures within +-256 rad/s^2 has them) */
             const int32_t c = (int32_t)(((int64_t)lo + (int64_t)hi) >> 1);
-            for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) w[j][i] = (int32_t)((int64_t)w[j][i] - c);
-            p->off_q30[k][j] = (int64_t)c * ONE30 + (ONE30 >> 1);
+            if (c >= CTL_HALF_RANGE || c <= -CTL_HALF_RANGE || (int64_t)hi - c >= CTL_HALF_RANGE ||
+                (int64_t)c - lo >= CTL_HALF_RANGE)
+                bad = 1;
+            for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
+                const int64_t dw = ((int64_t)w[j][i] - c) * 2; /* fits unless bad */
+                w[j][i] = (dw > INT32_MAX || dw < INT32_MIN) ? 0 : (int32_t)dw;
+            }
+            p->off_hw[k][j] = (int64_t)c * ((int64_t)1 << 32) + ((int64_t)1 << 31);
         }
     }
     p->bad = bad != 0;
