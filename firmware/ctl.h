@@ -135,9 +135,9 @@ typedef struct {
     bool bad;                                         /* a weight or constant saturated: the law returns ENUMERIC */
 } ctl_prep_t;
 
-/* every Bezier weight set's midrange c and half range lie below CTL_HALF_RANGE (2^30 LSB:
- * 2 rad, 16 rad/s, 256 rad/s^2), else ctl_prepare marks the preparation bad: the dot kernel's
- * sums are then high words (ctl_fast.c) */
+/* every Bezier weight set's half range lies below CTL_HALF_RANGE (2^30 LSB: 2 rad, 16 rad/s,
+ * 256 rad/s^2) and its weights within +-(2^31 - 2^10), else ctl_prepare marks the preparation
+ * bad: the dot kernel's sums are then high words that cannot overflow (ctl_fast.c) */
 #define CTL_HALF_RANGE ((int32_t)1 << 30)
 /* |g1c|, |g2c|, |g3c| (Q9.22) at most CTL_G_MAX (511.999999 N m), else the preparation is bad */
 #define CTL_G_MAX (INT32_MAX - 3)

@@ -107,7 +107,8 @@ static inline void basis6(q1_30_t s, int32_t B[7])
  * the basis both doubled (w = 2 (alpha_i - c), B = 2 B_i) and off = c 2^32 + 2^31 (the set's
  * offset and the rounding half: ctl_prepare), so hi(acc) = c + round(sum_i (alpha_i - c)
  * B_i / 2^30), half up: the same value as (c 2^30 + 2^29 + sum (alpha_i - c) B_i) >> 30.
- * |c|, |alpha_i - c| < 2^30 (ctl_prepare), sum B_i <= 2^30 + 2^7: |acc| < 2^62 + 2^62.2. */
+ * R = max |alpha_i - c| < 2^30 and |c| + R <= 2^31 - 2^10 (ctl_prepare), sum B_i <= 2^30 +
+ * 2^7: |acc| <= |c| 2^32 + 4 R (2^30 + 2^7) + 2^31 < 2^63. */
 #define DOT_OFF_BYTES 168 /* offsetof(ctl_prep_t, off_hw), w0_rad at 0: asserted below */
 _Static_assert(offsetof(ctl_prep_t, w0_rad) == 0 && offsetof(ctl_prep_t, off_hw) == DOT_OFF_BYTES, "dot kernel layout");
 _Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 56 &&

@@ -89,13 +89,13 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
                 lo = w[j][i] < lo ? w[j][i] : lo;
                 hi = w[j][i] > hi ? w[j][i] : hi;
             }
-            /* the dot kernel's sums are high words (ctl_fast.c): it needs |c| < 2^30 and
-             * |w_i - c| < 2^30 (w stored doubled; a gait of angles within +-2 rad, rates
-             * within +-16 rad/s, curvatures within +-256 rad/s^2 has them) */
+            /* the dot kernel's sums are high words (ctl_fast.c): it needs the half range
+             * R = max |w_i - c| < 2^30 (w stored doubled: a set spanning less than 4 rad,
+             * 32 rad/s, 512 rad/s^2) and |c| + R <= 2^31 - 2^10 (the weights inside int32
+             * with a margin for the basis rounding: the 64-bit sums then never overflow) */
             const int32_t c = (int32_t)(((int64_t)lo + (int64_t)hi) >> 1);
-            if (c >= CTL_HALF_RANGE || c <= -CTL_HALF_RANGE || (int64_t)hi - c >= CTL_HALF_RANGE ||
-                (int64_t)c - lo >= CTL_HALF_RANGE)
-                bad = 1;
+            const int64_t r = ((int64_t)hi - c > (int64_t)c - lo) ? (int64_t)hi - c : (int64_t)c - lo;
+            if (r >= CTL_HALF_RANGE || (c < 0 ? -(int64_t)c : (int64_t)c) + r > INT32_MAX - 1023) bad = 1;
             for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
                 const int64_t dw = ((int64_t)w[j][i] - c) * 2; /* fits unless bad */
                 w[j][i] = (dw > INT32_MAX || dw < INT32_MIN) ? 0 : (int32_t)dw;

@@ -315,7 +315,7 @@ static void test_trig_matches_single_angle_trig(void **state)
  * every output 0 (s kept), never a wrapped or half-filled ctl_out_t. (1) rates of 30 rad/s
  * with theta1 - theta2 = 1 rad make C dq about 0.5 m r^2 sin(1) 900 = 1900 N m, beyond
  * +-512 (hzd), while ctc (no C dq) still answers; (2) a preparation marked bad (a gait of
- * degree 2) fails before any arithmetic. */
+ * degree 2) fails before any arithmetic; (3) see below. */
 static void test_numeric_fault_returns_zero_outputs(void **state)
 {
     (void)state;
@@ -343,6 +343,16 @@ static void test_numeric_fault_returns_zero_outputs(void **state)
     const ctl_state_t x = ctl_state(q, dq_slow, s);
     assert_int_equal(ctl_law_fast(&prep, true, &x, &t, &out), CTL_ENUMERIC);
     assert_memory_equal(&out, &zero, sizeof out);
+    /* (3) weights within 2^10 LSB of int32's end (beyond the margin the dot kernel's 64-bit
+     * sums need, CTL_HALF_RANGE) are refused at prepare time: a constant output at 4 rad minus
+     * 100 LSB; at 3.9 rad it is accepted */
+    g = GAIT_BOOK;
+    for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[0][i] = INT32_MAX - 100;
+    ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
+    assert_true(prep.bad);
+    for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[0][i] = FX_Q2_29(3.9);
+    ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
+    assert_false(prep.bad);
 }
 
 /* ctl_recip (ctl_fast_ops.h) against its stated bound: R 2^-e = 1/x with R in
