@@ -100,7 +100,8 @@ static void copy_outputs(fw_t *fw, const ctl_out_t *out)
  * torques when it returns FW_FAULT_NONE (only then). */
 static uint32_t walk_step(fw_t *fw, const hal_sensors_t *sn, q9_22_t torque_nm[HAL_NLEGS])
 {
-    (void)fw_est_update_inline(&fw->est, &fw->gait, sn, &fw->cfg.contact_debounce_ticks, &fw->cfg.swap_phase_min);
+    (void)fw_est_update_inline(&fw->est, &fw->gait, sn, &fw->cfg.contact_debounce_ticks, &fw->cfg.swap_phase_min,
+                               &fw->swap_theta1_min);
     copy_estimate(fw);
     ctl_trig_t trig; /* once per tick: the fall check and the law share it */
     ctl_trig(fw->est.q_rad, &trig);

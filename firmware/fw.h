@@ -109,6 +109,7 @@ typedef struct {
     uint32_t stale_limit_us; /* stale_limit_ticks * tick_us, saturated at UINT32_MAX */
     uint32_t step_limit_us;  /* floor(3 tick_us / 2): a longer time stamp step is a deadline miss */
     bool coriolis;           /* controller != FW_CTL_CTC: ctl_law_fast's coriolis argument */
+    int64_t swap_theta1_min; /* the least theta1 with phase >= swap_phase_min (fw_est_swap_theta1_min) */
 } fw_t;
 
 /* The defaults listed in fw_config_t. */

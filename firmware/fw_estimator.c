@@ -48,5 +48,17 @@ q1_30_t fw_est_phase_wide(q2_29_t theta1_rad, q2_29_t theta1_plus_rad, q5_26_t d
 bool fw_est_update(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *sensors,
                    uint32_t debounce_ticks, q1_30_t swap_phase_min)
 {
-    return fw_est_update_inline(est, gait, sensors, &debounce_ticks, &swap_phase_min);
+    return fw_est_update_inline(est, gait, sensors, &debounce_ticks, &swap_phase_min, NULL);
+}
+
+int64_t fw_est_swap_theta1_min(const gait_fx_t *gait, q1_30_t swap_phase_min)
+{
+    if (fw_est_phase(gait, INT32_MAX) < swap_phase_min) return (int64_t)INT32_MAX + 1;
+    int64_t lo = INT32_MIN, hi = INT32_MAX; /* phase(hi) >= min; the answer in [lo, hi] */
+    for (int i = 0; i < 33 && lo < hi; i++) {
+        const int64_t mid = lo + (hi - lo) / 2;
+        if (fw_est_phase(gait, (q2_29_t)mid) >= swap_phase_min) hi = mid;
+        else lo = mid + 1;
+    }
+    return hi;
 }

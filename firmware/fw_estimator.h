@@ -52,6 +52,11 @@ int32_t fw_est_pick_stance(const hal_sensors_t *sensors);
 bool fw_est_update(fw_est_t *est, const gait_fx_t *gait, const hal_sensors_t *sensors,
                    uint32_t debounce_ticks, q1_30_t swap_phase_min);
 
+/* The least theta1 (Q2.29, as int64) whose phase fw_est_phase is >= swap_phase_min, or
+ * INT32_MAX + 1 when none is: the swap rule's phase test as an angle compare (fw_init). A
+ * bisection over int32 (32 steps). */
+int64_t fw_est_swap_theta1_min(const gait_fx_t *gait, q1_30_t swap_phase_min);
+
 /* ---- fw_est_update's body, inline: fw_step's WALK path runs it without the call (no
  * argument moves, saved registers or reloads of fw's fields); fw_est_update is the same
  * code out of line. The cold paths (a leg angle that wraps, a phase difference beyond
@@ -151,10 +156,15 @@ static inline void fw_est_read_channel(const hal_channel_t *c, q2_29_t *angle_ra
 /* debounce_ticks and swap_phase_min by pointer: read where the swap rule needs them (fw_step
  * passes its configuration's; as values they were loaded before the relabel and kept in
  * registers or spilled across it) */
+/* theta1_min: NULL, or the least theta1 whose phase is >= *swap_phase_min
+ * (fw_est_swap_theta1_min; the phase is non-decreasing in theta1, so s >= swap_phase_min
+ * exactly when theta1 >= it): then the swap rule tests theta1 and the phase is computed once,
+ * for the final labels (the same values) */
 static inline __attribute__((always_inline)) bool fw_est_update_inline(fw_est_t *est, const gait_fx_t *gait,
                                                                       const hal_sensors_t *sn,
                                                                       const uint32_t *debounce_ticks,
-                                                                      const q1_30_t *swap_phase_min)
+                                                                      const q1_30_t *swap_phase_min,
+                                                                      const int64_t *theta1_min)
 {
     /* relabel: theta1 = theta3 - phi_st, theta2 = theta3 - phi_sw, rates likewise, s */
     const int32_t st = est->stance_leg, sw = 1 - st;
@@ -171,7 +181,7 @@ static inline __attribute__((always_inline)) bool fw_est_update_inline(fw_est_t 
     est->q_rad[0] = fw_est_leg_angle(th3, phi_st);
     est->q_rad[1] = fw_est_leg_angle(th3, phi_sw);
     est->q_rad[2] = th3;
-    est->s = fw_est_phase(gait, est->q_rad[0]);
+    if (theta1_min == NULL) est->s = fw_est_phase(gait, est->q_rad[0]);
     /* the swing foot's switch: consecutive closed ticks (saturating) */
     const bool sw_closed = sn->foot_contact[sw];
     if (sw_closed) {
@@ -185,8 +195,16 @@ static inline __attribute__((always_inline)) bool fw_est_update_inline(fw_est_t 
      * switch that reads the landing late); either needs s >= swap_phase_min. The
      * mid-stance graze (stance foot still down, s ~ 0.5) and a single noisy reading (stance
      * foot still down) wait for the debounce. */
-    if (est->s < *swap_phase_min) return false;
-    if (!((sw_closed && !sn->foot_contact[st]) || est->contact_ticks >= *debounce_ticks)) return false;
+    if (theta1_min != NULL) {
+        if (est->q_rad[0] < *theta1_min ||
+            !((sw_closed && !sn->foot_contact[st]) || est->contact_ticks >= *debounce_ticks)) {
+            est->s = fw_est_phase(gait, est->q_rad[0]);
+            return false;
+        }
+    } else {
+        if (est->s < *swap_phase_min) return false;
+        if (!((sw_closed && !sn->foot_contact[st]) || est->contact_ticks >= *debounce_ticks)) return false;
+    }
     /* the swing foot has landed: it becomes the stance leg (the impact relabelling) */
     est->stance_leg = sw;
     est->contact_ticks = 0;

@@ -82,6 +82,7 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
     fw->stale_limit_us = stale_us > UINT32_MAX ? UINT32_MAX : (uint32_t)stale_us;
     fw->step_limit_us = (uint32_t)((3u * (uint64_t)cfg->tick_us) / 2u);
     fw->coriolis = cfg->controller != FW_CTL_CTC;
+    fw->swap_theta1_min = fw_est_swap_theta1_min(&fw->gait, cfg->swap_phase_min);
     fw->tel.state = FW_STATE_INIT;
     fw->tel.stance_leg = HAL_LEG_A;
     return FW_OK;

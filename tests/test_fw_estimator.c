@@ -158,6 +158,27 @@ static void test_phase_matches_ctl_phase(void **st)
     for (int64_t th = -(int64_t)FX_PI_Q2_29; th < (int64_t)FX_PI_Q2_29; th += 49999) expect_phase_of(&w, (q2_29_t)th);
 }
 
+/* fw_est_swap_theta1_min: the least theta1 whose phase reaches swap_phase_min, so that the
+ * WALK path's angle test decides exactly as the phase test: phase(thr) >= min > phase(thr - 1)
+ * for several thresholds and gaits (ctl_phase as the reference phase); a phase never reached
+ * (min above what any theta1 gives) yields INT32_MAX + 1. */
+static void test_swap_threshold_is_exact(void **state)
+{
+    (void)state;
+    const gait_fx_t *gaits[2] = {&GAIT_DEFAULT, &GAIT_BOOK};
+    const q1_30_t mins[6] = {1, FX_Q1_30(0.25), FX_Q1_30(0.5), FX_Q1_30(0.75), FX_ONE_Q1_30 - 1, FX_ONE_Q1_30};
+    for (int gi = 0; gi < 2; gi++)
+        for (int i = 0; i < 6; i++) {
+            const int64_t thr = fw_est_swap_theta1_min(gaits[gi], mins[i]);
+            assert_true(thr > INT32_MIN && thr <= INT32_MAX);
+            assert_true(ctl_phase(gaits[gi], (q2_29_t)thr) >= mins[i]);
+            assert_true(ctl_phase(gaits[gi], (q2_29_t)(thr - 1)) < mins[i]);
+        }
+    gait_fx_t slow = GAIT_DEFAULT;
+    slow.ds_dtheta1_per_rad = 1; /* 2^-26 per rad: s stays near 0 over all of Q2.29 */
+    assert_true(fw_est_swap_theta1_min(&slow, FX_Q1_30(0.75)) == (int64_t)INT32_MAX + 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -166,6 +187,7 @@ int main(void)
         cmocka_unit_test(test_noise_does_not_swap),
         cmocka_unit_test(test_debounce_fallback_when_the_stance_switch_stays_closed),
         cmocka_unit_test(test_phase_matches_ctl_phase),
+        cmocka_unit_test(test_swap_threshold_is_exact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
