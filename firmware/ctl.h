@@ -46,7 +46,7 @@ typedef struct {
 typedef enum {
     CTL_OK = 0,
     CTL_ESINGULAR = -2, /* |det Lg Lf h| < CTL_DET_MIN; u set to 0 */
-    CTL_ENUMERIC = -3   /* a model_fx intermediate saturated; u set to 0 */
+    CTL_ENUMERIC = -3   /* a model intermediate beyond its format; u and (ctl_law_fast) every output 0 */
 } ctl_err_t;
 
 #define CTL_DET_MIN_Q5_26 FX_Q5_26(0.1)

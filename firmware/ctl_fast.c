@@ -25,10 +25,11 @@
  *  - the phase s comes from the caller (the estimator computes it anyway); model and gain
  *    constants come negated / scaled / with the rounding half folded in (ctl_prepare), so
  *    that most terms are one load and one multiply-accumulate.
- * Rounding: products are rounded to nearest by adding half and shifting (ties toward
- * +inf, documented exception to fx.h's ties-away rule; ties are exact binary halves and
- * never matter to the bounds). Every int64 sum is bounded in the comments; a value that
- * does not fit its int32 format marks the result CTL_ENUMERIC (u = 0).
+ * Rounding: products are rounded to nearest by adding half and shifting, or at 2^32 by
+ * fx_mulh.h's high-word products (ties toward +inf, documented exception to fx.h's
+ * ties-away rule; ties are exact binary halves and never matter to the bounds). Every sum is
+ * bounded in the comments; a model intermediate that does not fit its format ends the
+ * evaluation as CTL_ENUMERIC (u = 0, every output 0); the commands saturate quietly.
  */
 
 #include "ctl_fast_ops.h"
