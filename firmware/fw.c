@@ -46,7 +46,7 @@ typedef struct {
 } words9_t;
 static inline void copy4(int32_t *d, const int32_t *s)
 {
-    /* r1-r3, r12: r0 stays free (it holds ctl_law_fast's result across the output copy) */
+    /* r1-r3, r12: r0 is left alone (it holds ctl_law_fast's result across the output copy) */
     __asm__("ldmia %[s], {r1, r2, r3, r12}\n\tstmia %[d], {r1, r2, r3, r12}"
             : "=m"(*(words4_t *)d)
             : [d] "r"(d), [s] "r"(s), "m"(*(const words4_t *)s)
