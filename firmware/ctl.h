@@ -110,7 +110,8 @@ int32_t ctl_div_round_sat(int64_t num, int64_t den);
 typedef struct {
     /* all three the weights of the degree-6 basis B_{i,6} (M = 6 after elevation), each
      * set stored minus its offset c (the midrange of the set; sum_i B_i = 1, so the sum is
-     * c + sum_i (w_i - c) B_i and the basis rounding errors scale only with |w_i - c|).
+     * c + sum_i (w_i - c) B_i and the basis rounding errors scale only with |w_i - c|) and
+     * doubled (with the doubled basis the dot kernel's sums are high words, ctl_fast.c).
      * The weights come first and off_hw right after them: the Thumb-2 dot-product kernel
      * (ctl_dots6, ctl_fast.c) addresses them from the struct's start (layout asserted there). */
     q2_29_t w0_rad[GAIT_NOUT][GAIT_MAX_DEGREE + 1];   /* 2 (alpha_i - c) */

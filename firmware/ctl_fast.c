@@ -146,9 +146,9 @@ __asm__(".section .text.ctl_dots6,\"ax\",%progbits\n\t"
         ".size ctl_dots6, .-ctl_dots6\n\t"
         ".text");
 #else
-/* elsewhere (host, RV32) each sum is formed where it is used: ctl_dot(p, basis, k, j) for
- * weight set j (0: w0, 1: w1, 2: w2) of output k; written out (GCC -O2 keeps a loop
- * otherwise); RV32 keeps the basis in registers */
+/* elsewhere (host, RV32) the same six sums in C (outputs): ctl_dot(p, basis, k, j) for
+ * weight set j (0: w0, 1: w1, 2: w2) of output k, its high word the sum; written out (GCC -O2
+ * keeps a loop otherwise) */
 #define CTL_DOT7(w, off)                                                                                     \
     ((off) + mul((w)[0], basis[0]) + mul((w)[1], basis[1]) + mul((w)[2], basis[2]) + mul((w)[3], basis[3]) + \
      mul((w)[4], basis[4]) + mul((w)[5], basis[5]) + mul((w)[6], basis[6]))
