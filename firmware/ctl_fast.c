@@ -18,10 +18,11 @@
  *    H D^-1 bias only n(bias): three numerators sharing k2, k3 and one 1 / det D.
  *  - 1 / det D and 1 / det Lg Lf h: ctl_recip (normalise, one 32/32 UDIV, one Newton step).
  *  - Bezier: ctl_prepare (ctl_prep.c) elevates the gait to degree 6 (the same polynomials), differences
- *    and scales the weights once and elevates the derivative weights to degree 6 too; a
- *    tick computes the seven Bernstein basis values of degree 6 (13 products, shared by
- *    both outputs and all three sums, straight-line code), and b, h = -b' s', -b'' s'^2
- *    are dot products, each started from its set's offset (ctl_prep_t).
+ *    and scales the weights once and elevates the derivative weights to degree 6 too; each
+ *    set is stored minus its last weight, so with sum_i B_i = 1 the last basis value is not
+ *    needed: a tick computes six Bernstein basis values of degree 6 (B_0..B_5: 11 products,
+ *    shared by both outputs and all three sums, straight-line code), and b, h = -b' s',
+ *    -b'' s'^2 are six-term dot products, each started from its set's offset (ctl_prep_t).
  *  - the phase s comes from the caller (the estimator computes it anyway); model and gain
  *    constants come negated / scaled / with the rounding half folded in (ctl_prepare), so
  *    that most terms are one load and one multiply-accumulate.
@@ -63,23 +64,24 @@ static inline uint32_t umh(uint32_t a, uint32_t b)
 }
 
 /* Bernstein basis of degree 6 at s (Q1.30): B_i = C(6, i) s^i t^(6 - i), t = 1 - s, each
- * in [0, 1]; 13 products from s^2, t^2 and u = s t:
+ * in [0, 1]; B_0..B_5 (B_6 = s^6 is not needed: the weights are stored minus the last one,
+ * ctl_prep_t) from 12 products of s^2, t^2 and u = s t:
  *   B0 = t^4 t^2, B1 = 6 u t^4, B2 = 15 u^2 t^2, B3 = 20 u^2 u, B4 = 15 u^2 s^2,
- *   B5 = 6 u s^4, B6 = s^4 s^2  (t^4 = t^2 t^2, s^4 = s^2 s^2).
+ *   B5 = 6 u s^4  (t^4 = t^2 t^2, s^4 = s^2 s^2).
  * Formats: s^2, t^2, s^4, t^4 in Q1.30; u <= 1/4 and u^2 <= 1/16 leave room for finer
  * ones: u in Q.32 (< 2^30) and u^2 in Q.34 (< 2^30), so B1, B5 (Q.32 x Q1.30 = Q.62 -> Q1.30)
  * round at 2^32 and B2, B3, B4 (Q.64 / Q.66 -> Q1.30) at 2^34 / 2^36. Each product is
  * rounded once (half up, 0.5 LSB of its format), the binomial factor applied after the
  * last rounding. Errors in LSB of Q1.30: s^2, t^2 0.5; s^4, t^4 1.5; u 0.125; u^2 0.094; so
- * |err B_i| <= 2.5, 6.0, 9.4, 10.6, 9.4, 6.0, 2.5 (sum 46.4 LSB = 4.3e-8).
+ * |err B_i| <= 2.5, 6.0, 9.4, 10.6, 9.4, 6.0 (sum 43.9 LSB = 4.1e-8).
  * Every product rounds at 2^32 (umh) or from its high word: a product rounded at 2^(32 - k)
  * is the same value as one operand scaled by 2^k rounded at 2^32, and for 0 < s < 1 the
  * scaled operands fit uint32: S = 4 s, T = 4 t = 2^32 - S (< 2^32), 4 s^2, 4 t^2 (s^2, t^2 <=
- * 2^30 - 2), 2 u (u <= 2^30), 4 s^4, 4 t^4; round(p / 2^34) = (hi + 2) >> 2 and round(p /
+ * 2^30 - 2), 2 u (u <= 2^30), 4 t^4; round(p / 2^34) = (hi + 2) >> 2 and round(p /
  * 2^36) = (hi + 8) >> 4 for p = hi 2^32 + lo. For 0 < s < 1 only (returned doubled, Q.31:
  * the dot kernel's sums are then high words); the ends s = 0, s = 1 (the unit vectors) are
  * taken by the caller (outputs); s is clamped to [0, 1] (ctl_phase, fw_est). */
-static inline void basis6(q1_30_t s, int32_t B[7])
+static inline void basis6(q1_30_t s, int32_t B[6])
 {
     uint32_t s1 = (uint32_t)s;
     OPAQUE(s1); /* GCC 12 knows s > 0 here and widens S s1 as signed: umull + mla */
@@ -100,48 +102,46 @@ static inline void basis6(q1_30_t s, int32_t B[7])
     B[3] = (int32_t)(40u * (((uint32_t)(p3 >> 32) + 8u) >> 4));
     B[4] = (int32_t)(30u * (((uint32_t)(p4 >> 32) + 2u) >> 2));
     B[5] = (int32_t)(12u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)s4));
-    B[6] = (int32_t)(2u * (uint32_t)fx_mulhr((int32_t)(s4 * 2u), s2x));
 }
 
-/* The six Bezier sums of a tick: the high word of acc[m] = off + sum_i w[i] B_i for the weight
- * sets in memory order m = (w0 k0, w0 k1, w1 k0, w1 k1, w2 k0, w2 k1), with the weights and
- * the basis both doubled (w = 2 (alpha_i - c), B = 2 B_i) and off = c 2^32 + 2^31 (the set's
- * offset and the rounding half: ctl_prepare), so hi(acc) = c + round(sum_i (alpha_i - c)
- * B_i / 2^30), half up: the same value as (c 2^30 + 2^29 + sum (alpha_i - c) B_i) >> 30.
- * R = max |alpha_i - c| < 2^30 and |c| + R <= 2^31 - 2^10 (ctl_prepare), sum B_i <= 2^30 +
- * 2^7: |acc| <= |c| 2^32 + 4 R (2^30 + 2^7) + 2^31 < 2^63. */
-#define DOT_OFF_BYTES 168 /* offsetof(ctl_prep_t, off_hw), w0_rad at 0: asserted below */
+/* The six Bezier sums of a tick: the high word of acc[m] = off + sum_{i<6} w[i] B_i for the
+ * weight sets in memory order m = (w0 k0, w0 k1, w1 k0, w1 k1, w2 k0, w2 k1), with the weights
+ * and the basis both doubled (w = 2 (alpha_i - c), B = 2 B_i) and off = c 2^32 + 2^31 (the
+ * set's offset c = alpha_6 and the rounding half: ctl_prepare), so hi(acc) = c +
+ * round(sum_i (alpha_i - c) B_i / 2^30), half up: the same value as (c 2^30 + 2^29 +
+ * sum (alpha_i - c) B_i) >> 30. R = max |alpha_i - c| < 2^30 and |c| + R <= 2^31 - 2^10
+ * (ctl_prepare), sum B_i <= 2^30 + 2^7: |acc| <= |c| 2^32 + 4 R (2^30 + 2^7) + 2^31 < 2^63. */
+#define DOT_OFF_BYTES 144 /* offsetof(ctl_prep_t, off_hw), w0_rad at 0: asserted below */
 _Static_assert(offsetof(ctl_prep_t, w0_rad) == 0 && offsetof(ctl_prep_t, off_hw) == DOT_OFF_BYTES, "dot kernel layout");
-_Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 56 &&
-                   offsetof(ctl_prep_t, w2_rad) - offsetof(ctl_prep_t, w0_rad) == 112,
+_Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 48 &&
+                   offsetof(ctl_prep_t, w2_rad) - offsetof(ctl_prep_t, w0_rad) == 96,
                "dot kernel layout");
 #if defined(__GNUC__) && defined(__thumb2__) && !defined(CTL_DOTS_C)
 #define CTL_DOTS_ASM 1
-/* Thumb-2 (M3, M4F): the seven basis values stay in r2-r8, the weights come three at a time
- * (LDM), each accumulator starts from its offset (LDRD at a fixed distance from the advancing
- * weight pointer) and leaves as its high word: 12 instructions a set. GCC keeps the basis in stack
- * slots and reloads it per set. The same sums as the C below (PIL: bit for bit). */
-void ctl_dots6(const ctl_prep_t *p, const int32_t basis[7], int32_t sum30[6]);
+/* Thumb-2 (M3, M4F): the six basis values stay in r2-r7, the weights come four and two at a
+ * time (LDM), each accumulator starts from its offset (LDRD at a fixed distance from the
+ * advancing weight pointer) and leaves as its high word: 10 instructions a set. GCC keeps the
+ * basis in stack slots and reloads it per set. The same sums as the C below (PIL: bit for bit). */
+void ctl_dots6(const ctl_prep_t *p, const int32_t basis[6], int32_t sum30[6]);
 #define DOT_SET(off)                                                                             \
     "ldrd r12, lr, [r0, #" #off "]\n\t"                                                           \
-    "ldmia r0!, {r9, r10, r11}\n\t"                                                              \
-    "smlal r12, lr, r9, r2\n\tsmlal r12, lr, r10, r3\n\tsmlal r12, lr, r11, r4\n\t"              \
-    "ldmia r0!, {r9, r10, r11}\n\t"                                                              \
-    "smlal r12, lr, r9, r5\n\tsmlal r12, lr, r10, r6\n\tsmlal r12, lr, r11, r7\n\t"              \
-    "ldr r9, [r0], #4\n\t"                                                                       \
-    "smlal r12, lr, r9, r8\n\t"                                                                   \
+    "ldmia r0!, {r8, r9, r10, r11}\n\t"                                                          \
+    "smlal r12, lr, r8, r2\n\tsmlal r12, lr, r9, r3\n\tsmlal r12, lr, r10, r4\n\t"               \
+    "smlal r12, lr, r11, r5\n\t"                                                                  \
+    "ldmia r0!, {r8, r9}\n\t"                                                                    \
+    "smlal r12, lr, r8, r6\n\tsmlal r12, lr, r9, r7\n\t"                                         \
     "str lr, [r1], #4\n\t"
-/* r0 = p (w0_rad at 0): at set m, r0 = p + 28 m and its offset off_hw[m % 2][m / 2] lies
- * 168 + 8 (3 (m % 2) + m / 2) - 28 m bytes on */
+/* r0 = p (w0_rad at 0): at set m, r0 = p + 24 m and its offset off_hw[m % 2][m / 2] lies
+ * 144 + 8 (3 (m % 2) + m / 2) - 24 m bytes on */
 __asm__(".section .text.ctl_dots6,\"ax\",%progbits\n\t"
         ".syntax unified\n\t.thumb\n\t.align 2\n\t"
         ".global ctl_dots6\n\t.type ctl_dots6, %function\n\t.thumb_func\n"
         "ctl_dots6:\n\t"
         "push {r4-r11, lr}\n\t"
         "mov r12, r2\n\t"
-        "ldmia r1, {r2-r8}\n\t"
+        "ldmia r1, {r2-r7}\n\t"
         "mov r1, r12\n\t"
-        DOT_SET(168) DOT_SET(164) DOT_SET(120) DOT_SET(116) DOT_SET(72) DOT_SET(68)
+        DOT_SET(144) DOT_SET(144) DOT_SET(104) DOT_SET(104) DOT_SET(64) DOT_SET(64)
         "pop {r4-r11, pc}\n\t"
         ".size ctl_dots6, .-ctl_dots6\n\t"
         ".text");
@@ -149,13 +149,13 @@ __asm__(".section .text.ctl_dots6,\"ax\",%progbits\n\t"
 /* elsewhere (host, RV32) the same six sums in C (outputs): ctl_dot(p, basis, k, j) for
  * weight set j (0: w0, 1: w1, 2: w2) of output k, its high word the sum; written out (GCC -O2
  * keeps a loop otherwise) */
-#define CTL_DOT7(w, off)                                                                                     \
+#define CTL_DOT6(w, off)                                                                                     \
     ((off) + mul((w)[0], basis[0]) + mul((w)[1], basis[1]) + mul((w)[2], basis[2]) + mul((w)[3], basis[3]) + \
-     mul((w)[4], basis[4]) + mul((w)[5], basis[5]) + mul((w)[6], basis[6]))
-static inline int64_t ctl_dot(const ctl_prep_t *p, const int32_t basis[7], int k, int j)
+     mul((w)[4], basis[4]) + mul((w)[5], basis[5]))
+static inline int64_t ctl_dot(const ctl_prep_t *p, const int32_t basis[6], int k, int j)
 {
     const int32_t *w = (j == 0) ? p->w0_rad[k] : (j == 1) ? p->w1_rad[k] : p->w2_rad[k];
-    return CTL_DOT7(w, p->off_hw[k][j]);
+    return CTL_DOT6(w, p->off_hw[k][j]);
 }
 #endif
 
@@ -195,16 +195,16 @@ static inline bool x2_ok(int32_t x, int32_t *r)
     return x <= (INT32_MAX >> 1) && x >= (INT32_MIN >> 1);
 }
 
-/* The six sums at the ends of the step (s = 0: B = e0, s = 1: B = e6; 2 B_i = 2^31 does not
- * fit the kernel's operands): c + (alpha_i - c), i.e. hi(off) + w_i / 2 (w_i is even), the
- * value the sums take there. */
+/* The six sums at the ends of the step (s = 0: B = e0, s = 1: B = e6; 2 B_0 = 2^31 does not
+ * fit the kernel's operands): c + (alpha_0 - c), i.e. hi(off) + w_0 / 2 (w_0 is even), at
+ * s = 0 and c = alpha_6, i.e. hi(off), at s = 1: the values the sums take there. */
 static void __attribute__((noinline)) ends(const ctl_prep_t *p, q1_30_t s, int32_t sum30[6])
 {
-    const int i = s <= 0 ? 0 : GAIT_MAX_DEGREE;
+    const bool start = s <= 0;
     for (int k = 0; k < 2; k++) {
-        sum30[k] = hi32(p->off_hw[k][0]) + p->w0_rad[k][i] / 2;
-        sum30[2 + k] = hi32(p->off_hw[k][1]) + p->w1_rad[k][i] / 2;
-        sum30[4 + k] = hi32(p->off_hw[k][2]) + p->w2_rad[k][i] / 2;
+        sum30[k] = hi32(p->off_hw[k][0]) + (start ? p->w0_rad[k][0] / 2 : 0);
+        sum30[2 + k] = hi32(p->off_hw[k][1]) + (start ? p->w1_rad[k][0] / 2 : 0);
+        sum30[4 + k] = hi32(p->off_hw[k][2]) + (start ? p->w2_rad[k][0] / 2 : 0);
     }
 }
 
@@ -216,7 +216,7 @@ static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
                     int32_t c[2])
 {
     out->s = s;
-    int32_t basis[7];
+    int32_t basis[6];
 #ifdef CTL_DOTS_ASM
     int32_t sum30[6];
     if (__builtin_expect(s > 0 && s < ONE30, 1)) {

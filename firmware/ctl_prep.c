@@ -73,32 +73,32 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
         for (int32_t i = 0; i < GAIT_MAX_DEGREE - 1; i++) d2[i] = (a[i + 2] - 2 * a[i + 1] + a[i]) * mm * (mm - 1);
         elevate(d1, GAIT_MAX_DEGREE - 1);
         elevate(d2, GAIT_MAX_DEGREE - 2);
+        int32_t w[3][GAIT_MAX_DEGREE + 1];
         for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
-            p->w0_rad[k][i] = psat(rs(a[i], 16u), &bad);
+            w[0][i] = psat(rs(a[i], 16u), &bad);
             /* -M d1 s': (Q.45) -> Q5.26, x s' (Q5.26) = Q.52 -> Q5.26 */
             const int32_t d1m = psat(rs(d1[i], 19u), &bad);
-            p->w1_rad[k][i] = psat(-mr(d1m, g->ds_dtheta1_per_rad, 26u), &bad);
+            w[1][i] = psat(-mr(d1m, g->ds_dtheta1_per_rad, 26u), &bad);
             /* -M (M-1) d2 s'^2: (Q.45) -> Q8.23, x s'^2 (Q5.26) = Q.49 -> Q9.22 */
             const int32_t d2m = psat(rs(d2[i], 22u), &bad);
-            p->w2_rad[k][i] = psat(-mr(d2m, sp2, 27u), &bad);
+            w[2][i] = psat(-mr(d2m, sp2, 27u), &bad);
         }
-        int32_t *w[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
-        for (int j = 0; j < 3; j++) { /* offset c = floor((max + min) / 2) */
-            int32_t lo = w[j][0], hi = w[j][0];
-            for (int32_t i = 1; i <= GAIT_MAX_DEGREE; i++) {
-                lo = w[j][i] < lo ? w[j][i] : lo;
-                hi = w[j][i] > hi ? w[j][i] : hi;
+        int32_t *dst[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
+        for (int j = 0; j < 3; j++) { /* offset c = the last weight (B_6's term vanishes) */
+            const int32_t c = w[j][GAIT_MAX_DEGREE];
+            /* the dot kernel's sums are high words (ctl_fast.c): it needs R = max |w_i - c|
+             * < 2^30 (w stored doubled: every weight within 2 rad, 16 rad/s, 256 rad/s^2 of
+             * the last one) and |c| + R <= 2^31 - 2^10 (the weights inside int32 with a
+             * margin for the basis rounding: the 64-bit sums then never overflow) */
+            int64_t r = 0;
+            for (int32_t i = 0; i < GAIT_MAX_DEGREE; i++) {
+                const int64_t d = (int64_t)w[j][i] - c;
+                r = (d > r) ? d : (-d > r) ? -d : r;
             }
-            /* the dot kernel's sums are high words (ctl_fast.c): it needs the half range
-             * R = max |w_i - c| < 2^30 (w stored doubled: a set spanning less than 4 rad,
-             * 32 rad/s, 512 rad/s^2) and |c| + R <= 2^31 - 2^10 (the weights inside int32
-             * with a margin for the basis rounding: the 64-bit sums then never overflow) */
-            const int32_t c = (int32_t)(((int64_t)lo + (int64_t)hi) >> 1);
-            const int64_t r = ((int64_t)hi - c > (int64_t)c - lo) ? (int64_t)hi - c : (int64_t)c - lo;
-            if (r >= CTL_HALF_RANGE || (c < 0 ? -(int64_t)c : (int64_t)c) + r > INT32_MAX - 1023) bad = 1;
-            for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
+            if (r >= CTL_END_SPAN || (c < 0 ? -(int64_t)c : (int64_t)c) + r > INT32_MAX - 1023) bad = 1;
+            for (int32_t i = 0; i < GAIT_MAX_DEGREE; i++) {
                 const int64_t dw = ((int64_t)w[j][i] - c) * 2; /* fits unless bad */
-                w[j][i] = (dw > INT32_MAX || dw < INT32_MIN) ? 0 : (int32_t)dw;
+                dst[j][i] = (dw > INT32_MAX || dw < INT32_MIN) ? 0 : (int32_t)dw;
             }
             p->off_hw[k][j] = (int64_t)c * ((int64_t)1 << 32) + ((int64_t)1 << 31);
         }

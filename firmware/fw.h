@@ -31,8 +31,9 @@ typedef enum {
     FW_EUMAX = -6,     /* u_max_nm outside (0, 500] */
     FW_EDEBOUNCE = -7, /* contact_debounce_ticks outside [1, 100] */
     FW_ELIMIT = -8,    /* a supervisor limit out of range (see fw_config_t) */
-    FW_EGAIT = -9,     /* gait: degree outside [3, 6], theta1_minus <= theta1_plus, or
-                          ds_dtheta1 not 1 / (theta1_minus - theta1_plus) within 0.1 % */
+    FW_EGAIT = -9,     /* gait: degree outside [3, 6], theta1_minus <= theta1_plus,
+                          ds_dtheta1 not 1 / (theta1_minus - theta1_plus) within 0.1 %, or
+                          (fw_init) Bezier points beyond the fast law's ranges (ctl.h) */
     FW_ESTATE = -10,   /* a command not valid in the current state */
     FW_ECMD = -11,     /* unknown command */
     FW_EHAL = -12,     /* a HAL call failed (fw_run: hal_wait_next_tick error) */
@@ -120,13 +121,16 @@ fw_err_t fw_config_validate(const fw_config_t *cfg);
 fw_err_t fw_gait_validate(const gait_fx_t *gait);
 
 /* Validate and copy cfg and gait into fw (model parameters: MODEL_FX_PARAMS_DEFAULT),
- * state INIT, counters zero. On error fw is left in state FAULT with no cause. */
+ * state INIT, counters zero. FW_EGAIT also when the gait's Bezier points lie beyond the
+ * fast law's ranges (ctl_prepare: ctl.h, CTL_END_SPAN). On error fw is left in state FAULT
+ * with no cause. */
 fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait);
 
 /* Replace the model parameters (default MODEL_FX_PARAMS_DEFAULT; e.g. another g, made on
  * the host by model_fx_params_from). Checked: every inertia and gravity term > 0, det D > 0
  * in its worst configuration (p0 > p12 + p13), inv_d22, inv_d33, r12, r13 consistent with
- * d22, d33, d12c, d13c within 0.1 %. FW_ENULL, FW_EMODEL, FW_ESTATE while WALK (never
+ * d22, d33, d12c, d13c within 0.1 %, and every constant inside the fast law's formats
+ * (ctl_prepare, ctl.h). FW_ENULL, FW_EMODEL, FW_ESTATE while WALK (never
  * mid-walk); nothing changes on an error. */
 fw_err_t fw_set_model_params(fw_t *fw, const model_fx_params_t *params);
 

@@ -70,6 +70,7 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
     fw->gains.kp_per_s2 = cfg->kp_per_s2;
     fw->gains.kd_per_s = cfg->kd_per_s;
     ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep);
+    if (fw->prep.bad) return FW_EGAIT; /* beyond the fast law's ranges (ctl.h: CTL_END_SPAN) */
     fw_est_init(&fw->est, HAL_LEG_A);
     fw->last_now_us = 0;
     fw->have_last_now = false;
@@ -109,7 +110,13 @@ fw_err_t fw_set_model_params(fw_t *fw, const model_fx_params_t *m)
         !product_matches(m->r12, 27u, m->d22, 25u, m->d12c, 25u) ||
         !product_matches(m->r13, 27u, m->d33, 25u, m->d13c, 25u))
         return FW_EMODEL;
+    const model_fx_params_t old = fw->model;
     fw->model = *m;
     ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep); /* the law's constants come from the model */
+    if (fw->prep.bad) { /* a constant beyond the fast law's formats (ctl.h): keep the old model */
+        fw->model = old;
+        ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep);
+        return FW_EMODEL;
+    }
     return FW_OK;
 }

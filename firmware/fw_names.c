@@ -33,7 +33,7 @@ const char *fw_strerror(fw_err_t e)
     case FW_EUMAX: return "u_max must be in (0, 500] N m";
     case FW_EDEBOUNCE: return "contact debounce must be in [1, 100] ticks";
     case FW_ELIMIT: return "a supervisor limit is out of range";
-    case FW_EGAIT: return "gait: degree not in [3, 6], or theta1 range empty, or ds/dtheta1 inconsistent";
+    case FW_EGAIT: return "gait: degree not in [3, 6], theta1 range empty, ds/dtheta1 inconsistent, or Bezier points beyond the law's ranges";
     case FW_ESTATE: return "command not valid in the current state";
     case FW_ECMD: return "unknown command";
     case FW_EHAL: return "a HAL call failed";

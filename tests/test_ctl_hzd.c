@@ -208,8 +208,15 @@ static gait_fx_t singular_gait(double q[3])
     q[2] = b0[0];
     double h[2];
     test_singular_h(q, h);
+    /* the theta1 range narrowed three times around q[0] (s' x 3, the phase of q[0] still
+     * 0.5), so that the steep torso curve (h0 ~ 4.7 rad/s) spans less than the 2 rad the
+     * fast law takes (CTL_END_SPAN) */
+    sp *= 3.0;
+    g.theta1_plus_rad = (q2_29_t)lround((q[0] - 0.5 / sp) / P29);
+    g.theta1_minus_rad = (q2_29_t)lround((q[0] + 0.5 / sp) / P29);
+    g.ds_dtheta1_per_rad = (q5_26_t)lround(sp / P26);
     double slope[2] = {-h[0] / sp, -h[1] / sp}, mid[2] = {q[2], q[1]};
-    assert_true(fabs(slope[0]) < 20.0 && fabs(slope[1]) < 20.0); /* inside Q5.26 */
+    assert_true(fabs(slope[0]) < 1.9 && fabs(slope[1]) < 1.9); /* inside CTL_END_SPAN */
     g.degree = 3;
     for (int k = 0; k < 2; k++)
         for (int i = 0; i <= 6; i++)
@@ -344,7 +351,7 @@ static void test_numeric_fault_returns_zero_outputs(void **state)
     assert_int_equal(ctl_law_fast(&prep, true, &x, &t, &out), CTL_ENUMERIC);
     assert_memory_equal(&out, &zero, sizeof out);
     /* (3) weights within 2^10 LSB of int32's end (beyond the margin the dot kernel's 64-bit
-     * sums need, CTL_HALF_RANGE) are refused at prepare time: a constant output at 4 rad minus
+     * sums need, CTL_END_SPAN) are refused at prepare time: a constant output at 4 rad minus
      * 100 LSB; at 3.9 rad it is accepted */
     g = GAIT_BOOK;
     for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[0][i] = INT32_MAX - 100;

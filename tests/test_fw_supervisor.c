@@ -463,7 +463,13 @@ static gait_fx_t singular_gait(double q[3], double dq[3])
     gait_state(0.5, q, dq);
     double h[2];
     test_singular_h(q, h);
-    double sp = g.ds_dtheta1_per_rad * P26, mid[2] = {q[2], q[1]};
+    /* the theta1 range narrowed three times around q[0] (s' x 3, the phase of q[0] still
+     * 0.5): the steep torso curve then spans less than the 2 rad the fast law takes
+     * (CTL_END_SPAN; fw_init refuses a gait beyond it) */
+    double sp = 3.0 * g.ds_dtheta1_per_rad * P26, mid[2] = {q[2], q[1]};
+    g.theta1_plus_rad = rad(q[0] - 0.5 / sp);
+    g.theta1_minus_rad = rad(q[0] + 0.5 / sp);
+    g.ds_dtheta1_per_rad = (q5_26_t)lround(sp / P26);
     g.degree = 3;
     for (int k = 0; k < 2; k++) {
         double slope = -h[k] / sp;
