@@ -360,6 +360,19 @@ static void test_numeric_fault_returns_zero_outputs(void **state)
     for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[0][i] = FX_Q2_29(3.9);
     ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
     assert_false(prep.bad);
+    /* (4) a weight set whose points lie 2 rad (CTL_END_SPAN = 2^30 LSB of Q2.29) or more from
+     * its last one is refused (the doubled weights would not fit int32); one LSB less is
+     * accepted. A linear torso curve of degree 3 (elevated to 6 it stays linear: the first
+     * point is the farthest from the last; its derivative sets are constant) */
+    for (int32_t span = CTL_END_SPAN - 1; span <= CTL_END_SPAN; span++) {
+        g = GAIT_BOOK;
+        g.degree = 3;
+        const q2_29_t last = FX_Q2_29(-1.0);
+        for (int i = 0; i <= GAIT_MAX_DEGREE; i++)
+            g.alpha_rad[0][i] = (i <= 3) ? (q2_29_t)(last + (int32_t)(((int64_t)span * (3 - i)) / 3)) : 0;
+        ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
+        assert_int_equal(prep.bad, span >= CTL_END_SPAN);
+    }
 }
 
 /* ctl_recip (ctl_fast_ops.h) against its stated bound: R 2^-e = 1/x with R in

@@ -206,6 +206,17 @@ static void test_config_validation_names_each_bad_field(void **state)
     assert_int_equal(fw_init(&fw, &c, &g), FW_EGAIT);
     g = GAIT_BOOK; g.ds_dtheta1_per_rad = FX_Q5_26(1.3); /* not 1 / (pi/4) = 1.273 */
     assert_int_equal(fw_init(&fw, &c, &g), FW_EGAIT);
+    /* a torso curve whose first point lies 2.05 rad from its last: beyond the fast law's
+     * range (ctl_prepare, CTL_END_SPAN = 2 rad); refused at fw_init, not at the first tick */
+    g = GAIT_BOOK;
+    g.alpha_rad[0][0] = g.alpha_rad[0][g.degree] + FX_Q2_29(2.05);
+    assert_int_equal(fw_init(&fw, &c, &g), FW_EGAIT);
+    fw_telemetry_t t;
+    fw_get_telemetry(&fw, &t);
+    assert_int_equal(t.state, FW_STATE_FAULT);
+    g.alpha_rad[0][0] = g.alpha_rad[0][g.degree] + FX_Q2_29(1.95);
+    assert_int_equal(fw_init(&fw, &c, &g), FW_OK);
+    g = GAIT_BOOK; g.ds_dtheta1_per_rad = FX_Q5_26(1.3);
     assert_int_equal(fw_init(NULL, &c, &g), FW_ENULL);
     assert_int_equal(fw_init(&fw, NULL, &GAIT_BOOK), FW_ENULL);
     assert_true(strcmp(fw_strerror(FW_EGAIT), "unknown firmware error") != 0);

@@ -186,14 +186,18 @@ static void test_fw_set_model_params(void **st)
         for (int k = 0; k < 2; k++) assert_int_equal(fast.u_nm[k], ref98.u_nm[k]);
         assert_true(fast.u_nm[0] != ref981.u_nm[0] || fast.u_nm[1] != ref981.u_nm[1]);
     }
-    model_fx_params_t bad[4] = {m98, m98, m98, m98};
+    ctl_prep_t prep98;
+    memcpy(&prep98, &fw.prep, sizeof prep98);
+    model_fx_params_t bad[5] = {m98, m98, m98, m98, m98};
     bad[0].d22 = -bad[0].d22;
     bad[1].inv_d22 += bad[1].inv_d22 / 100; /* 1 % off 1 / d22 */
     bad[2].p0 = bad[2].p12 + bad[2].p13;    /* det D = 0 with the legs and torso aligned */
     bad[3].r13 -= bad[3].r13 / 50;
-    for (int i = 0; i < 4; i++) {
+    bad[4].g1c = INT32_MAX; /* physical in sign, beyond the fast law's G (ctl.h: CTL_G_MAX) */
+    for (int i = 0; i < 5; i++) {
         assert_int_equal(fw_set_model_params(&fw, &bad[i]), FW_EMODEL);
         assert_memory_equal(&fw.model, &m98, sizeof m98);
+        assert_memory_equal(&fw.prep, &prep98, sizeof prep98); /* the law's constants too */
     }
     assert_int_equal(fw_set_model_params(NULL, &m98), FW_ENULL);
     assert_int_equal(fw_set_model_params(&fw, NULL), FW_ENULL);
