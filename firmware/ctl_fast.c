@@ -290,32 +290,20 @@ static bool bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
     return true;
 }
 
-/* x = n R 2^-sh rounded (half up) and saturated (n int32, R from ctl_recip, possibly
- * negated: |R| < 2^31, so |n R| < 2^62). For sh >= 32 (always for 1/det D and 1/det Lg
- * Lf h near the gait) from the product's high word with 32-bit shifts: then |x| < 2^30
- * fits; for sh = 32 the rounding bit is the low word's top bit (exact half-up rounding),
- * for sh >= 33 the high word is rounded at bit sh - 33 (the truncated low word adds at
- * most 2^-(sh-32) LSB); for sh = 31 the rounded 64-bit value, which always fits (the
- * division by det Lg Lf h for 1 <= |det| < 2). Below 31 (a det far from the model's range)
- * the 64-bit shift.
- * Returns false when x does not fit int32. */
-static inline bool scale_recip(int32_t n, int32_t r, unsigned sh, int32_t *x)
+/* x = n R 2^-sh rounded (half up) (n int32, R from ctl_recip, possibly negated: |R| < 2^31,
+ * so |n R| < 2^62), for sh >= 32 (1/det D and 1/det Lg Lf h near the gait) from one rounded
+ * high-word product (fx_mulhr: one SMMULR on the M4F): x = round(n R' / 2^32) with R' = R >>
+ * (sh - 32) (floor: R' 2^(sh - 32) lies within 2^(sh - 32) below R, so x errs by less than
+ * |n| 2^-32 < 1/2 LSB more than the exact rounding; |x| < 2^30 fits). recip_k returns
+ * sh - 32 as an unsigned: below 32 exactly when sh >= 32 (sh <= 37 here). */
+static inline unsigned recip_k(unsigned sh) { return sh - 32u; }
+static inline int32_t recip_at32(int32_t r, unsigned k) { return r >> k; }
+
+/* The same for sh < 32 (a det far from the gait's): the rounded 64-bit value; false when it
+ * does not fit int32. */
+static bool __attribute__((noinline)) scale_recip_wide(int32_t n, int32_t r, unsigned sh, int32_t *x)
 {
-    const int64_t p = mul(n, r);
-    const int32_t hi = (int32_t)(p >> 32);
-    if (__builtin_expect(sh >= 33u, 1)) {
-        *x = (hi + (1 << (sh - 33u))) >> (sh - 32u);
-        return true;
-    }
-    if (sh == 32u) {
-        *x = hi + (int32_t)((uint32_t)(uint64_t)p >> 31);
-        return true;
-    }
-    if (sh == 31u) { /* (p + 2^30) >> 31 always fits: |p| <= 2^31 (2^31 - 1) */
-        *x = lo32((p + ((int64_t)1 << 30)) >> 31);
-        return true;
-    }
-    const int64_t v = rs(p, sh);
+    const int64_t v = rs(mul(n, r), sh);
     *x = lo32(v);
     return fits(v);
 }
@@ -383,12 +371,18 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const ctl_state_t *x,
     const int64_t nb47 = rs(mac(mac(mul(p->ef_q25, be[0]), k2, be[1]), nk3, be[2]), 28u);
     if (__builtin_expect(!fits(nb47), 0)) goto numeric;
     /* x1 = n / det: n R 2^-ed 2^20 (det Q.20): Q.25 n -> Q2.29 and Q.19 nb -> Q8.23 both
-     * need >> (ed - 24) */
+     * need >> (ed - 24): >= 32 for det D >= 32 (default model: 32 or 33) */
     int32_t m1, m2, mb;
-    if (__builtin_expect(!(scale_recip(n1, rd, ed - 24u, &m1) && scale_recip(n2, rd, ed - 24u, &m2) &&
-                           scale_recip(lo32(nb47), rd, ed - 24u, &mb)),
-                         0))
+    const unsigned kd = recip_k(ed - 24u);
+    if (__builtin_expect(kd < 32u, 1)) {
+        const int32_t rk = recip_at32(rd, kd);
+        m1 = fx_mulhr(n1, rk);
+        m2 = fx_mulhr(n2, rk);
+        mb = fx_mulhr(lo32(nb47), rk);
+    } else if (!(scale_recip_wide(n1, rd, ed - 24u, &m1) && scale_recip_wide(n2, rd, ed - 24u, &m2) &&
+                 scale_recip_wide(lo32(nb47), rd, ed - 24u, &mb))) {
         goto numeric;
+    }
     /* g = h - e (Q5.26: e (Q.25) x 2 exactly, |e| < 16), then x 2 into Q4.27: |g| < 16, else
      * a numeric fault (near the gait |g| < 5) */
     int32_t g0, g1, g0x, g1x;
@@ -434,13 +428,13 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const ctl_state_t *x,
         return CTL_ESINGULAR;
     }
     /* u = A^-1 w by Cramer: numerators Q7.24 x Q8.23 = Q.47 (a difference of two int32
-     * products: no overflow, see det above) -> Q.24 */
+     * products: no overflow, see det above) -> Q.25 */
     const int64_t n0 = mul(a11, w[0]) - mul(a01, w[1]);
     const int64_t nn1 = mul(a00, w[1]) - mul(a10, w[0]);
-    const int64_t u0n = rs(n0, 23u), u1n = rs(nn1, 23u);
+    const int64_t u0n = rs(n0, 22u), u1n = rs(nn1, 22u);
     if (__builtin_expect(!(fits(u0n) && fits(u1n)), 0)) {
-        /* |numerator| >= 128 (|u| >= 128 / |det|: beyond any torque limit near the gait):
-         * the exact 64-bit division */
+        /* |numerator| >= 64 (|u| >= 64 / |det|: near the gait, |det| <= 0.66, beyond 97 N m,
+         * past the default torque limit): the exact 64-bit division */
         out->u_nm[0] = ctl_div_round_sat(n0 * 2, da); /* Q.48 / Q.26 = Q.22 (|n| < 2^62: x 2 fits) */
         out->u_nm[1] = ctl_div_round_sat(nn1 * 2, da);
         return CTL_OK;
@@ -448,13 +442,20 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const ctl_state_t *x,
     unsigned ea = 0;
     const int32_t ra = ctl_recip((uint32_t)(da < 0 ? -da : da), &ea);
     const int32_t rs_a = da < 0 ? -ra : ra; /* 1 / det = rs_a 2^-ea; |rs_a| < 2^31 */
-    /* u = n / det: Q.24 n R 2^-ea 2^26 -> Q9.22: >> (ea - 24) (31, 32 or 33 for |det| in
-     * [0.25, 2), the gaits' range: the 32-bit paths); a |u| >= 512 N m saturates (the
-     * sign of n / det) and is clipped by ctl_saturate like any other */
+    /* u = n / det: Q.25 n R 2^-ea 2^26 -> Q9.22: >> (ea - 23) (>= 32 for |det| >= 0.25: the
+     * gaits' range, one product each); below, a |u| >= 512 N m saturates (the sign of
+     * n / det) and is clipped by ctl_saturate like any other */
     const int32_t n0q = lo32(u0n), n1q = lo32(u1n);
     int32_t u0, u1;
-    if (__builtin_expect(!scale_recip(n0q, rs_a, ea - 24u, &u0), 0)) u0 = ((n0q < 0) != (rs_a < 0)) ? INT32_MIN : INT32_MAX;
-    if (__builtin_expect(!scale_recip(n1q, rs_a, ea - 24u, &u1), 0)) u1 = ((n1q < 0) != (rs_a < 0)) ? INT32_MIN : INT32_MAX;
+    const unsigned ka = recip_k(ea - 23u);
+    if (__builtin_expect(ka < 32u, 1)) {
+        const int32_t rk = recip_at32(rs_a, ka);
+        u0 = fx_mulhr(n0q, rk);
+        u1 = fx_mulhr(n1q, rk);
+    } else {
+        if (!scale_recip_wide(n0q, rs_a, ea - 23u, &u0)) u0 = ((n0q < 0) != (rs_a < 0)) ? INT32_MIN : INT32_MAX;
+        if (!scale_recip_wide(n1q, rs_a, ea - 23u, &u1)) u1 = ((n1q < 0) != (rs_a < 0)) ? INT32_MIN : INT32_MAX;
+    }
     out->u_nm[0] = u0;
     out->u_nm[1] = u1;
     return CTL_OK;

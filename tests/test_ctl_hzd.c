@@ -196,7 +196,10 @@ static void test_closed_loop_gives_ydd_equal_v(void **state)
  * (h0, h1). A gait with the minimum-norm (h0, h1) making it 0 at the phase-0.5 state of
  * the book gait (D^-1 B from the double model): linear Bezier curves through that state
  * with slopes b_k' = -h_k / s'. Returns the gait and the state. */
-static gait_fx_t singular_gait(double q[3])
+static gait_fx_t singular_gait_scaled(double q[3], double lambda);
+static gait_fx_t singular_gait(double q[3]) { return singular_gait_scaled(q, 1.0); }
+/* the same with H's first column lambda (h0, h1): det Lg Lf h = (1 - lambda) det(r3, r2) */
+static gait_fx_t singular_gait_scaled(double q[3], double lambda)
 {
     gait_fx_t g = GAIT_BOOK;
     ref_gait_t rg = ref_gait_of(&g);
@@ -208,6 +211,8 @@ static gait_fx_t singular_gait(double q[3])
     q[2] = b0[0];
     double h[2];
     test_singular_h(q, h);
+    h[0] *= lambda;
+    h[1] *= lambda;
     /* the theta1 range narrowed three times around q[0] (s' x 3, the phase of q[0] still
      * 0.5), so that the steep torso curve (h0 ~ 4.7 rad/s) spans less than the 2 rad the
      * fast law takes (CTL_END_SPAN) */
@@ -404,6 +409,102 @@ static void test_recip_within_its_bound(void **state)
     for (int k = 0; k < 1000000; k++) check_recip(1u + ((((uint32_t)rand() << 16) ^ (uint32_t)rand()) & 0x7FFFFFFEu));
 }
 
+/* The law's slow paths against the double reference: (1) |det Lg Lf h| in [0.1, 0.25), where
+ * 1 / det scales by less than 2^32 (scale_recip_wide); (2) Cramer numerators of 64 or more
+ * (|u| >= 64 / |det|: the exact 64-bit division); (3) a model with det D < 32 (the masses
+ * halved: det D scales with them squared, [12.7, 24.4]), the wide scaling of x1. The
+ * tolerance is TOL_U_NM scaled by what these states amplify: the entries of (Lg Lf h)^-1
+ * grow as 1 / |det| (0.5 / |det| against the gait's |det| >= 0.37, squared for the det's own
+ * error) and the model and Bezier errors grow with |w| (|w| / 60 against the gait's). */
+static void test_fast_law_slow_paths_match_reference(void **state)
+{
+    (void)state;
+    ref_ctl_cfg_t rc = ref_cfg(REF_LAW_HZD);
+    /* (1) */
+    double q[3];
+    const gait_fx_t g0 = singular_gait_scaled(q, 0.0);
+    ref_gait_t rg = ref_gait_of(&g0);
+    q2_29_t qf[3];
+    q5_26_t dqf[3] = {FX_Q5_26(0.5), 0, 0};
+    double qd[3], dqd[3] = {0.5, 0, 0};
+    for (int i = 0; i < 3; i++) {
+        qf[i] = (q2_29_t)lround(q[i] / P29);
+        qd[i] = qf[i] * P29;
+    }
+    double u_ref[2];
+    ref_ctl_out_t ro;
+    assert_int_equal(ref_ctl_step(&rg, &rc, qd, dqd, u_ref, &ro), 0);
+    const double c = ro.det_lglfh; /* det(r3, r2): lambda = 0 */
+    int n_wide = 0;
+    for (int n = 0; n < 12; n++) {
+        const double want = (0.11 + 0.012 * n) * (c < 0 ? -1.0 : 1.0); /* 0.11 .. 0.242 */
+        const gait_fx_t g = singular_gait_scaled(q, 1.0 - want / c);
+        rg = ref_gait_of(&g);
+        /* on the gait's constraints (y = 0 by construction, dy = 0: dq_a = -h dtheta1) */
+        ctl_out_t out;
+        dqf[1] = dqf[2] = 0;
+        (void)ctl_hzd(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out);
+        dqf[2] = (q5_26_t)lround(-out.h1_rad[0] * P26 * dqd[0] / P26);
+        dqf[1] = (q5_26_t)lround(-out.h1_rad[1] * P26 * dqd[0] / P26);
+        dqd[2] = dqf[2] * P26;
+        dqd[1] = dqf[1] * P26;
+        assert_int_equal(ref_ctl_step(&rg, &rc, qd, dqd, u_ref, &ro), 0);
+        assert_true(fabs(ro.det_lglfh) >= 0.1 && fabs(ro.det_lglfh) < 0.25);
+        assert_int_equal(ctl_hzd(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
+        const double amp = 0.5 / fabs(ro.det_lglfh);
+        for (int k = 0; k < 2; k++) {
+            if (fabs(ro.u_unsat_nm[k]) >= 512.0) /* beyond Q9.22: saturated with its sign */
+                assert_int_equal(out.u_nm[k], ro.u_unsat_nm[k] < 0 ? INT32_MIN : INT32_MAX);
+            else
+                assert_true(fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]) <= TOL_U_NM * amp * amp);
+        }
+        if (fabs(ro.u_unsat_nm[0] * ro.det_lglfh) < 63.0 && fabs(ro.u_unsat_nm[1] * ro.det_lglfh) < 63.0) n_wide++;
+    }
+    assert_true(n_wide >= 6); /* numerators below 64: the products, not the division */
+    /* (2) the book gait with output errors of 0.3 .. 0.6 rad (|v| up to 60 rad/s^2) */
+    srand(777);
+    rg = ref_gait_of(&GAIT_BOOK);
+    int n_big = 0;
+    for (int n = 0; n < 200; n++) {
+        double dq[3];
+        random_state(&rg, qf, dqf, qd, dq);
+        qf[2] += (q2_29_t)lround(urand(0.3, 0.6) / P29) * (n % 2 ? 1 : -1);
+        qf[1] += (q2_29_t)lround(urand(0.3, 0.6) / P29) * (n % 4 < 2 ? 1 : -1);
+        qd[2] = qf[2] * P29;
+        qd[1] = qf[1] * P29;
+        ctl_out_t out;
+        assert_int_equal(ctl_hzd(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
+        assert_int_equal(ref_ctl_step(&rg, &rc, qd, dq, u_ref, &ro), 0);
+        /* the numerators, from the law's own Lg Lf h and w = v - Lf^2 h */
+        const double w0 = (out.v_rad_s2[0] - out.lf2h_rad_s2[0]) * P23, w1 = (out.v_rad_s2[1] - out.lf2h_rad_s2[1]) * P23;
+        const double n0 = out.lglfh[1][1] * P29 * 32.0 * w0 - out.lglfh[0][1] * P29 * 32.0 * w1;
+        const double n1 = out.lglfh[0][0] * P29 * 32.0 * w1 - out.lglfh[1][0] * P29 * 32.0 * w0;
+        if (fabs(n0) >= 64.0 || fabs(n1) >= 64.0) n_big++;
+        const double scale = fmax(1.0, fmax(fabs(w0), fabs(w1)) / 60.0);
+        for (int k = 0; k < 2; k++) assert_true(fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]) <= TOL_U_NM * scale);
+    }
+    assert_true(n_big >= 20); /* the division path taken, not only the products */
+    /* (3) */
+    model_params_t light = MODEL_PARAMS_DEFAULT;
+    light.m_kg /= 2.0;
+    light.mh_kg /= 2.0;
+    light.mt_kg /= 2.0;
+    model_fx_params_t mfx;
+    assert_int_equal(model_fx_params_from(&light, &mfx), MODEL_FX_OK);
+    assert_true(mfx.p0 < (32 << 24)); /* det D <= p0 < 32 (Q7.24) */
+    rc.p.m_kg = light.m_kg;
+    rc.p.mh_kg = light.mh_kg;
+    rc.p.mt_kg = light.mt_kg;
+    for (int n = 0; n < 200; n++) {
+        double dq[3];
+        random_state(&rg, qf, dqf, qd, dq);
+        ctl_out_t out;
+        assert_int_equal(ctl_hzd(&GAIT_BOOK, &mfx, &GAINS, qf, dqf, &out), CTL_OK);
+        assert_int_equal(ref_ctl_step(&rg, &rc, qd, dq, u_ref, &ro), 0);
+        for (int k = 0; k < 2; k++) assert_true(fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]) <= TOL_U_NM);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -416,6 +517,7 @@ int main(void)
         cmocka_unit_test(test_trig_matches_single_angle_trig),
         cmocka_unit_test(test_numeric_fault_returns_zero_outputs),
         cmocka_unit_test(test_recip_within_its_bound),
+        cmocka_unit_test(test_fast_law_slow_paths_match_reference),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
