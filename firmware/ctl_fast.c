@@ -308,6 +308,24 @@ static bool __attribute__((noinline)) scale_recip_wide(int32_t n, int32_t r, uns
     return fits(v);
 }
 
+/* u = n / det (Q9.22) for a Cramer numerator n (Q.47, int64) too large for the Q.25 path
+ * (|n| >= 2^53 - 2^21), with 1 / det = r 2^-ea (det Q5.26, r signed): u = 2 n r 2^-ea. n is
+ * normalised to 31 bits, nh = round(n / 2^t) with t = bits(|n|) - 30 (|nh| <= 2^30, relative
+ * rounding error <= 2^-30), then u = round(nh r / 2^(ea - 1 - t)) saturated to int32 (the sign
+ * of n / det beyond it); a shift below 1 means |u| >= 2^59 (saturated). Relative error < 1e-8
+ * (r's 7e-9 and nh's): at most 5e-6 N m below the 512 N m the format holds. Instead of the
+ * exact 64-bit division (ctl_div_round_sat: ~180 instructions a tick on the M4F, this ~30). */
+static int32_t __attribute__((noinline)) div_wide(int64_t n, int32_t r, unsigned ea)
+{
+    const uint64_t an = n < 0 ? 0u - (uint64_t)n : (uint64_t)n; /* >= 2^53 - 2^21 */
+    const unsigned t = 64u - (unsigned)__builtin_clzll(an) - 30u; /* bits(|n|) - 30: in [23, 34] */
+    const int32_t nh = lo32(rs(n, t));
+    const int32_t sat_v = ((n < 0) != (r < 0)) ? INT32_MIN : INT32_MAX;
+    if (ea < t + 2u) return sat_v; /* ea - 1 - t < 1 */
+    const int64_t v = rs(mul(nh, r), ea - 1u - t);
+    return fits(v) ? lo32(v) : sat_v;
+}
+
 /* Output k's Lf^2 h = c dtheta1^2 - H_k D^-1 bias, Q8.23, saturating quietly (*clipped),
  * H_k D^-1 bias = g x1 + b_a / D_aa. For |dtheta1| < 4 rad/s (sq27 = round(dtheta1^2 2^27),
  * < 2^29; walking: < 3 rad/s) in one accumulation rounded once: c (Q9.22) x sq27 = Q.49
@@ -432,16 +450,16 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const ctl_state_t *x,
     const int64_t n0 = mul(a11, w[0]) - mul(a01, w[1]);
     const int64_t nn1 = mul(a00, w[1]) - mul(a10, w[0]);
     const int64_t u0n = rs(n0, 22u), u1n = rs(nn1, 22u);
-    if (__builtin_expect(!(fits(u0n) && fits(u1n)), 0)) {
-        /* |numerator| >= 64 (|u| >= 64 / |det|: near the gait, |det| <= 0.66, beyond 97 N m,
-         * past the default torque limit): the exact 64-bit division */
-        out->u_nm[0] = ctl_div_round_sat(n0 * 2, da); /* Q.48 / Q.26 = Q.22 (|n| < 2^62: x 2 fits) */
-        out->u_nm[1] = ctl_div_round_sat(nn1 * 2, da);
-        return CTL_OK;
-    }
     unsigned ea = 0;
     const int32_t ra = ctl_recip((uint32_t)(da < 0 ? -da : da), &ea);
     const int32_t rs_a = da < 0 ? -ra : ra; /* 1 / det = rs_a 2^-ea; |rs_a| < 2^31 */
+    if (__builtin_expect(!(fits(u0n) && fits(u1n)), 0)) {
+        /* |numerator| >= 64 (|u| >= 64 / |det|: near the gait, |det| <= 0.66, beyond 97 N m,
+         * past the default torque limit): the numerators normalised (div_wide) */
+        out->u_nm[0] = div_wide(n0, rs_a, ea);
+        out->u_nm[1] = div_wide(nn1, rs_a, ea);
+        return CTL_OK;
+    }
     /* u = n / det: Q.25 n R 2^-ea 2^26 -> Q9.22: >> (ea - 23) (>= 32 for |det| >= 0.25: the
      * gaits' range, one product each); below, a |u| >= 512 N m saturates (the sign of
      * n / det) and is clipped by ctl_saturate like any other */

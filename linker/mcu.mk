@@ -95,7 +95,7 @@ mcu_link_srcs = $(or $(MCU_LINK_$(1)_$(2)),$(MCU_LINK_$(2)),$(MCU_LINK_DEFAULT))
 
 # images built for every emulated variant; the hardware variant gets the control image only
 MCU_IMAGES := selftest faulttest $(if $(HAVE_MODEL_FX),pil_qddot pil_qddot_bad bench_qddot) \
-              $(if $(HAVE_REF_CTL),bench_ref) $(if $(HAVE_FW),pil_fw pil_fw_bad pil_link pil_link_bad link_ops bench_fw control)
+              $(if $(HAVE_REF_CTL),bench_ref) $(if $(HAVE_FW),pil_fw pil_fw_bad pil_link pil_link_bad link_ops bench_fw bench_slow control)
 MCU_IMAGES_HW := $(if $(HAVE_FW),control)
 
 # sources per image (besides the HAL and board)
@@ -110,6 +110,7 @@ MCU_SRC_pil_link      := tests/mcu/pil_link.c $(MCU_BUILD)/gen/pil_link_vec.c $(
 MCU_SRC_pil_link_bad  := tests/mcu/pil_link.c $(MCU_BUILD)/gen/pil_link_bad.c $(MCU_CTL_SRCS)
 MCU_SRC_link_ops      := tests/mcu/link_ops.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_fw      := tests/mcu/bench_fw.c tests/mcu/bench_mark.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)
+MCU_SRC_bench_slow    := tests/mcu/bench_slow.c tests/mcu/bench_mark.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)
 MCU_SRC_control       := hal/mcu/app_main.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_ref     := tests/mcu/bench_ref.c tests/mcu/bench_mark.c tests/mcu/twin_libm.c host_sim/ref_ctl.c
 MCU_SRC_bench_ref_f   := $(MCU_SRC_bench_ref)

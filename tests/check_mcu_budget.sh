@@ -11,7 +11,7 @@ FORBID='^(malloc|free|calloc|realloc|_sbrk|sbrk|_malloc_r|_free_r|printf|sprintf
 # 1. symbols. Control images: everything that links the fixed-point control path.
 ctl_images=""
 for v in m4f m3 m4f-hw; do
-    for i in pil_qddot bench_qddot pil_fw bench_fw control; do
+    for i in pil_qddot bench_qddot pil_fw bench_fw bench_slow control; do
         [ -f "$M/$v/$i.elf" ] && ctl_images="$ctl_images $M/$v/$i.elf"
     done
 done

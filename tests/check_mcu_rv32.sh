@@ -67,7 +67,7 @@ fi
 # __fixdfsi, __extendsfdf2, comparisons __ltdf2 ...: any __*sf*/__*df* helper) in a control image
 FORBID='^(malloc|free|calloc|realloc|_sbrk|sbrk|_malloc_r|_free_r|printf|sprintf|snprintf|vprintf|vsnprintf|vsprintf|fprintf|puts|putchar|iprintf|_printf_r|_vfprintf_r)$|^__[a-z]*([sdt]f|[sdt]c)[0-9]*$|^__(float|fix|extend|trunc)[a-z]*[0-9]*$'
 nctl=0
-for i in pil_qddot bench_qddot pil_fw bench_fw control; do
+for i in pil_qddot bench_qddot pil_fw bench_fw bench_slow control; do
     elf="$M/$i.elf"; [ -f "$elf" ] || continue
     nctl=$((nctl + 1))
     bad=$(riscv64-unknown-elf-nm "$elf" | awk '{ print $NF }' | grep -E "$FORBID" | tr '\n' ' ')

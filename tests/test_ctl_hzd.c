@@ -411,7 +411,7 @@ static void test_recip_within_its_bound(void **state)
 
 /* The law's slow paths against the double reference: (1) |det Lg Lf h| in [0.1, 0.25), where
  * 1 / det scales by less than 2^32 (scale_recip_wide); (2) Cramer numerators of 64 or more
- * (|u| >= 64 / |det|: the exact 64-bit division); (3) a model with det D < 32 (the masses
+ * (|u| >= 64 / |det|: the numerators normalised, div_wide); (3) a model with det D < 32 (the masses
  * halved: det D scales with them squared, [12.7, 24.4]), the wide scaling of x1. The
  * tolerance is TOL_U_NM scaled by what these states amplify: the entries of (Lg Lf h)^-1
  * grow as 1 / |det| (0.5 / |det| against the gait's |det| >= 0.37, squared for the det's own

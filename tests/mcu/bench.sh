@@ -45,6 +45,9 @@ row "fw_step, ticks in WALK (fixed point)" rv32 bench_fw tag
 row "fw_step, every tick of the trace" m4f bench_fw
 row "fw_step, every tick of the trace" m3 bench_fw
 row "fw_step, every tick of the trace" rv32 bench_fw
+row "fw_step, wide-numerator ticks (see below)" m4f bench_slow tag
+row "fw_step, wide-numerator ticks (see below)" m3 bench_slow tag
+row "fw_step, wide-numerator ticks (see below)" rv32 bench_slow tag
 row "ref_ctl twin, float (FPv4-SP hardware)" m4f bench_ref
 row "ref_ctl twin, double (software, libgcc)" m3 bench_ref
 row "ref_ctl twin, double (software, libgcc)" rv32 bench_ref
@@ -54,7 +57,9 @@ ratio() { # $1 label, $2 num, $3 den
     [ -n "$2" ] && [ -n "$3" ] && [ "$3" -gt 0 ] && awk -v a="$2" -v b="$3" -v l="$1" 'BEGIN { printf "%-60s %6.1fx\n", l, a / b }'
 }
 fx4=$(maxof m4f bench_fw); fx3=$(maxof m3 bench_fw); rf4=$(maxof m4f bench_ref); rf3=$(maxof m3 bench_ref)
-echo "(fw_step: the pil_fw trace, a walk recorded in the host simulator; the twin: 8 walking-range states)"
+echo "(fw_step: the pil_fw trace, a walk recorded in the host simulator; the twin: 8 walking-range states;"
+echo " wide-numerator ticks: every 10th WALK tick once more with the torso 0.45 rad and the swing leg 0.7 rad off"
+echo " their references, the ticks where |Cramer numerator| >= 64 and the law normalises it, div_wide: not in the goal's figure)"
 ratio "ratio M3: soft-double twin / fixed-point step (worst case)" "$rf3" "$fx3"
 mratio() { [ -n "$2" ] && [ -n "$3" ] && awk -v a="$2" -v b="$3" -v l="$1" 'BEGIN { if (b > 0) printf "%-60s %6.1fx\n", l, a / b }'; }
 mratio "ratio M3: soft-double twin / fixed-point step (mean)" "$(meanof m3 bench_ref)" "$(meanof m3 bench_fw)"
@@ -82,10 +87,12 @@ else
 fi
 
 # where fw_step spends its instructions: self counts per function over all the trace's windows
-for v in m4f m3 rv32; do
-    log="$tmp/$v-bench_fw.log"; [ -f "$log" ] || continue
+for vi in m4f:bench_fw m3:bench_fw rv32:bench_fw m4f:bench_slow; do
+    v=${vi%%:*}; img=${vi#*:}
+    log="$tmp/$v-$img.log"; [ -f "$log" ] || continue
     n=$(awk '$1 == "icount" && $2 == "window" && $3 > 0 { n++ } END { print n + 0 }' "$log")
-    echo "profile fw_step $v: top 10 functions by instructions (self, summed over $n ticks; per tick = sum / $n)"
+    what="fw_step"; [ "$img" = bench_slow ] && what="fw_step on the wide-numerator ticks"
+    echo "profile $what $v: top 10 functions by instructions (self, summed over $n ticks; per tick = sum / $n)"
     awk -v n="$n" '$1 == "icount" && $2 == "func" && $3 !~ /^bench_/ { c[$3] = $4; t += $4 }
         END { for (f in c) printf "%12d %6.1f%% %8.1f/tick  %s\n", c[f], 100 * c[f] / t, c[f] / n, f }' "$log" \
         | sort -nr | head -n 10
