@@ -48,10 +48,8 @@ int main(void)
 #endif
     for (uint32_t k = 0; k < pil_fw_count; k++) {
         const pil_fw_vec_t *v = &pil_fw_vec[k];
-        if ((v->flags & PIL_FW_CMD_WALK) != 0u)
-            (void)fw_command(&g_fw, FW_CMD_WALK);
         hal_sensors_t sn;
-        pil_fw_unpack(v, &sn);
+        (void)pil_fw_inputs(&g_fw, v, &sn);
         q9_22_t tau[HAL_NLEGS];
         const uint64_t now_us = v->now_us;
 #if defined(__riscv)

@@ -53,10 +53,8 @@ int main(void)
     uint32_t walk = 0, windows = 0, walked = 0, divided = 0;
     for (uint32_t k = 0; k < pil_fw_count; k++) {
         const pil_fw_vec_t *v = &pil_fw_vec[k];
-        if ((v->flags & PIL_FW_CMD_WALK) != 0u)
-            (void)fw_command(&g_fw, FW_CMD_WALK);
         hal_sensors_t sn;
-        pil_fw_unpack(v, &sn);
+        (void)pil_fw_inputs(&g_fw, v, &sn);
         q9_22_t tau[HAL_NLEGS];
         if (g_fw.tel.state == FW_STATE_WALK && walk++ % 10u == 0u) {
             g_copy = g_fw;

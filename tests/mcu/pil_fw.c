@@ -74,12 +74,11 @@ int main(void)
     uint32_t mismatches = 0, walk = 0;
     for (uint32_t k = 0; k < pil_fw_count; k++) {
         const pil_fw_vec_t *v = &pil_fw_vec[k];
-        if ((v->flags & PIL_FW_CMD_WALK) != 0u && fw_command(&g_fw, FW_CMD_WALK) != FW_OK) {
+        hal_sensors_t sn;
+        if (pil_fw_inputs(&g_fw, v, &sn) != FW_OK) {
             semihost_puts("pil fw: FW_CMD_WALK refused\n");
             return 2;
         }
-        hal_sensors_t sn;
-        pil_fw_unpack(v, &sn);
         q9_22_t tau[HAL_NLEGS];
         const fw_state_t st = fw_step(&g_fw, &sn, (uint64_t)v->now_us, tau);
         walk += st == FW_STATE_WALK;

@@ -1,8 +1,9 @@
-/* pil_fw_replay.h - unpack one recorded fw_step tick (tests/mcu/pil_vectors.h) into the hal_sensors_t the firmware read */
+/* pil_fw_replay.h - unpack one recorded fw_step tick (tests/mcu/pil_vectors.h) into the hal_sensors_t the firmware read, and apply its operator command */
 /* SPDX-License-Identifier: MIT */
 #ifndef PIL_FW_REPLAY_H
 #define PIL_FW_REPLAY_H
 
+#include "../../firmware/fw.h"
 #include "../../hal/hal.h"
 #include "pil_vectors.h"
 
@@ -21,6 +22,16 @@ static inline void pil_fw_unpack(const pil_fw_vec_t *v, hal_sensors_t *sn)
     sn->contact_valid = (v->flags & PIL_FW_CONTACT_VALID) != 0u;
     sn->drive_fault[HAL_LEG_A] = v->drive_fault[0];
     sn->drive_fault[HAL_LEG_B] = v->drive_fault[1];
+}
+
+/* A recorded tick's inputs for a replay: the operator's walk command when the trace has one
+ * at this tick (FW_OK when there is none, else fw_command's answer), the sensors into *sn. */
+static inline fw_err_t pil_fw_inputs(fw_t *fw, const pil_fw_vec_t *v, hal_sensors_t *sn)
+{
+    fw_err_t e = FW_OK;
+    if ((v->flags & PIL_FW_CMD_WALK) != 0u) e = fw_command(fw, FW_CMD_WALK);
+    pil_fw_unpack(v, sn);
+    return e;
 }
 
 #endif /* PIL_FW_REPLAY_H */
