@@ -31,13 +31,13 @@ typedef enum {
     FW_EUMAX = -6,     /* u_max_nm outside (0, 500] */
     FW_EDEBOUNCE = -7, /* contact_debounce_ticks outside [1, 100] */
     FW_ELIMIT = -8,    /* a supervisor limit out of range (see fw_config_t) */
-    FW_EGAIT = -9,     /* gait: degree outside [3, 6], theta1_minus <= theta1_plus,
-                          ds_dtheta1 not 1 / (theta1_minus - theta1_plus) within 0.1 %, or
-                          (fw_init) Bezier points beyond the fast law's ranges (ctl.h) */
+    FW_EGAIT = -9,     /* gait: degree outside [3, 6], theta1_minus <= theta1_plus, or
+                          ds_dtheta1 not 1 / (theta1_minus - theta1_plus) within 0.1 % */
     FW_ESTATE = -10,   /* a command not valid in the current state */
     FW_ECMD = -11,     /* unknown command */
     FW_EHAL = -12,     /* a HAL call failed (fw_run: hal_wait_next_tick error) */
-    FW_EMODEL = -13    /* fw_set_model_params: parameters not physical or not consistent */
+    FW_EMODEL = -13,   /* fw_set_model_params: parameters not physical or not consistent */
+    FW_EGAITRANGE = -14 /* fw_init: Bezier points beyond the fast law's ranges (ctl.h: CTL_END_SPAN) */
 } fw_err_t;
 
 typedef enum { FW_CTL_HZD = 0, FW_CTL_CTC = 1 } fw_ctl_t;
@@ -121,7 +121,7 @@ fw_err_t fw_config_validate(const fw_config_t *cfg);
 fw_err_t fw_gait_validate(const gait_fx_t *gait);
 
 /* Validate and copy cfg and gait into fw (model parameters: MODEL_FX_PARAMS_DEFAULT),
- * state INIT, counters zero. FW_EGAIT also when the gait's Bezier points lie beyond the
+ * state INIT, counters zero. FW_EGAITRANGE when the gait's Bezier points lie beyond the
  * fast law's ranges (ctl_prepare: ctl.h, CTL_END_SPAN). On error fw is left in state FAULT
  * with no cause. */
 fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait);

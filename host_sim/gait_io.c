@@ -10,6 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../firmware/ctl.h"
+#include "../model/model_fx.h"
+
 #define LINE_MAX_CHARS 1024
 #define MAX_TOKENS 16
 
@@ -252,6 +255,15 @@ int gait_to_fx(const gait_t *g, gait_fx_t *out, char *err, size_t n)
     const double sp = 1.0 / (g->theta1_minus_rad - g->theta1_plus_rad);
     if (fabs(sp) >= 31.9 || to_fixed(sp, FX_F_Q5_26, &fx.ds_dtheta1_per_rad) != 0)
         return fail(err, n, "ds/dtheta1 = %g per rad does not fit Q5.26 (|x| < 32)", sp);
+    /* the firmware's law takes it (fw_init would refuse it with FW_EGAITRANGE): its
+     * preparation with the default model and gains (neither can make it bad) */
+    ctl_prep_t prep;
+    const ctl_gains_t gains = {FX_Q16_15(100.0), FX_Q16_15(20.0)};
+    ctl_prepare(&fx, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
+    if (prep.bad)
+        return fail(err, n,
+                    "a Bezier point lies 2 rad or more from its curve's last point (or a point of b' s' or b'' s'^2 16 rad/s "
+                    "or 256 rad/s^2 from theirs): beyond the firmware's law (firmware/ctl.h CTL_END_SPAN)");
     *out = fx;
     return 0;
 }

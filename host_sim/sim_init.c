@@ -48,7 +48,11 @@ int sim_gait_load(const char *name, sim_gait_t *out, char *err, size_t errlen)
         return 0;
     }
     if (gait_read(name, &out->g, err, errlen) != 0) return -1;
-    if (gait_to_fx(&out->g, &out->fx, err, errlen) != 0) return -1;
+    char why[300];
+    if (gait_to_fx(&out->g, &out->fx, why, sizeof why) != 0) {
+        snprintf(err, errlen, "%s: %s", name, why);
+        return -1;
+    }
     out->is_book = strcmp(out->g.name, "book") == 0;
     return 0;
 }

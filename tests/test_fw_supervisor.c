@@ -210,7 +210,7 @@ static void test_config_validation_names_each_bad_field(void **state)
      * range (ctl_prepare, CTL_END_SPAN = 2 rad); refused at fw_init, not at the first tick */
     g = GAIT_BOOK;
     g.alpha_rad[0][0] = g.alpha_rad[0][g.degree] + FX_Q2_29(2.05);
-    assert_int_equal(fw_init(&fw, &c, &g), FW_EGAIT);
+    assert_int_equal(fw_init(&fw, &c, &g), FW_EGAITRANGE);
     fw_telemetry_t t;
     fw_get_telemetry(&fw, &t);
     assert_int_equal(t.state, FW_STATE_FAULT);
@@ -220,6 +220,8 @@ static void test_config_validation_names_each_bad_field(void **state)
     assert_int_equal(fw_init(NULL, &c, &g), FW_ENULL);
     assert_int_equal(fw_init(&fw, NULL, &GAIT_BOOK), FW_ENULL);
     assert_true(strcmp(fw_strerror(FW_EGAIT), "unknown firmware error") != 0);
+    assert_true(strcmp(fw_strerror(FW_EGAITRANGE), "unknown firmware error") != 0);
+    assert_true(strcmp(fw_strerror(FW_EGAITRANGE), fw_strerror(FW_EGAIT)) != 0);
 }
 
 static void test_init_idle_walk_stop_sequence(void **state)
