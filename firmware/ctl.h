@@ -109,12 +109,13 @@ int32_t ctl_div_round_sat(int64_t num, int64_t den);
  * s' (so the sums give b_k, h_k = -b_k' s' and -b_k'' s'^2 directly). */
 typedef struct {
     /* all three the weights of the degree-6 basis B_{i,6} (M = 6 after elevation), each
-     * set stored minus its offset c = its last weight (sum_i B_i = 1, so the sum is c +
-     * sum_{i<6} (w_i - c) B_i: B_6's term is gone, and the basis rounding errors scale only
+     * set stored minus its offset c = its middle weight w_3 (sum_i B_i = 1, so the sum is c +
+     * sum_{i != 3} (w_i - c) B_i: B_3's term is gone, and the basis rounding errors scale only
      * with |w_i - c|) and doubled (with the doubled basis the dot kernel's sums are high
-     * words, ctl_fast.c); weights i = 0..5 (w_6 - c = 0 is not stored). The weights come
-     * first and off_hw right after them: the Thumb-2 dot-product kernel (ctl_dots6,
-     * ctl_fast.c) addresses them from the struct's start (layout asserted there). */
+     * words, ctl_fast.c); weights i = 0, 1, 2, 4, 5, 6 in that order (w_3 - c = 0 is not
+     * stored). The weights come first and off_hw right after them: the Thumb-2 dot-product
+     * kernel (ctl_dots6, ctl_fast.c) addresses them from the struct's start (layout asserted
+     * there). */
     q2_29_t w0_rad[GAIT_NOUT][GAIT_MAX_DEGREE];       /* 2 (alpha_i - c) */
     q5_26_t w1_rad[GAIT_NOUT][GAIT_MAX_DEGREE];       /* 2 (-M (alpha_{i+1} - alpha_i) s' - c), elevated 5 -> 6 */
     q9_22_t w2_rad[GAIT_NOUT][GAIT_MAX_DEGREE];       /* 2 (-M (M-1) (2nd difference) s'^2 - c), elevated 4 -> 6 */
@@ -137,10 +138,12 @@ typedef struct {
     bool bad;                                         /* a weight or constant saturated: the law returns ENUMERIC */
 } ctl_prep_t;
 
-/* every Bezier weight set's weights lie within CTL_END_SPAN (2^30 LSB: 2 rad, 16 rad/s,
- * 256 rad/s^2) of its last one and within +-(2^31 - 2^10), else ctl_prepare marks the
- * preparation bad: the dot kernel's sums are then high words that cannot overflow (ctl_fast.c) */
-#define CTL_END_SPAN ((int32_t)1 << 30)
+/* every Bezier weight set's weights lie within CTL_MID_SPAN (2^30 LSB: 2 rad, 16 rad/s,
+ * 256 rad/s^2) of its middle one (w_3 of degree 6) and within +-(2^31 - 2^10), else
+ * ctl_prepare marks the preparation bad: the dot kernel's sums are then high words that cannot
+ * overflow (ctl_fast.c) */
+#define CTL_MID_SPAN ((int32_t)1 << 30)
+#define CTL_MID 3 /* the weight each set is stored relative to: w_3 of degree 6 */
 /* |g1c|, |g2c|, |g3c| (Q9.22) at most CTL_G_MAX (511.999999 N m), else the preparation is bad */
 #define CTL_G_MAX (INT32_MAX - 3)
 

@@ -19,10 +19,11 @@
  *  - 1 / det D and 1 / det Lg Lf h: ctl_recip (normalise, one 32/32 UDIV, one Newton step).
  *  - Bezier: ctl_prepare (ctl_prep.c) elevates the gait to degree 6 (the same polynomials), differences
  *    and scales the weights once and elevates the derivative weights to degree 6 too; each
- *    set is stored minus its last weight, so with sum_i B_i = 1 the last basis value is not
- *    needed: a tick computes six Bernstein basis values of degree 6 (B_0..B_5: 11 products,
- *    shared by both outputs and all three sums, straight-line code), and b, h = -b' s',
- *    -b'' s'^2 are six-term dot products, each started from its set's offset (ctl_prep_t).
+ *    set is stored minus its middle weight w_3, so with sum_i B_i = 1 the middle basis value
+ *    is not needed: a tick computes six Bernstein basis values of degree 6 (B_0..B_2,
+ *    B_4..B_6: 12 products, shared by both outputs and all three sums, straight-line code),
+ *    and b, h = -b' s', -b'' s'^2 are six-term dot products, each started from its set's
+ *    offset (ctl_prep_t).
  *  - the phase s comes from the caller (the estimator computes it anyway); model and gain
  *    constants come negated / scaled / with the rounding half folded in (ctl_prepare), so
  *    that most terms are one load and one multiply-accumulate.
@@ -64,21 +65,21 @@ static inline uint32_t umh(uint32_t a, uint32_t b)
 }
 
 /* Bernstein basis of degree 6 at s (Q1.30): B_i = C(6, i) s^i t^(6 - i), t = 1 - s, each
- * in [0, 1]; B_0..B_5 (B_6 = s^6 is not needed: the weights are stored minus the last one,
- * ctl_prep_t) from 12 products of s^2, t^2 and u = s t:
- *   B0 = t^4 t^2, B1 = 6 u t^4, B2 = 15 u^2 t^2, B3 = 20 u^2 u, B4 = 15 u^2 s^2,
- *   B5 = 6 u s^4  (t^4 = t^2 t^2, s^4 = s^2 s^2).
+ * in [0, 1]; all but B_3 (B_3 = 20 u^3 is not needed: the weights are stored minus the
+ * middle one, ctl_prep_t), from 12 products of s^2, t^2 and u = s t:
+ *   B0 = t^4 t^2, B1 = 6 u t^4, B2 = 15 u^2 t^2, B4 = 15 u^2 s^2, B5 = 6 u s^4,
+ *   B6 = s^4 s^2  (t^4 = t^2 t^2, s^4 = s^2 s^2), returned in the order B0, B1, B2, B4, B5, B6.
  * Formats: s^2, t^2, s^4, t^4 in Q1.30; u <= 1/4 and u^2 <= 1/16 leave room for finer
  * ones: u in Q.32 (< 2^30) and u^2 in Q.34 (< 2^30), so B1, B5 (Q.32 x Q1.30 = Q.62 -> Q1.30)
- * round at 2^32 and B2, B3, B4 (Q.64 / Q.66 -> Q1.30) at 2^34 / 2^36. Each product is
+ * round at 2^32 and B2, B4 (Q.64 -> Q1.30) at 2^34. Each product is
  * rounded once (half up, 0.5 LSB of its format), the binomial factor applied after the
  * last rounding. Errors in LSB of Q1.30: s^2, t^2 0.5; s^4, t^4 1.5; u 0.125; u^2 0.094; so
- * |err B_i| <= 2.5, 6.0, 9.4, 10.6, 9.4, 6.0 (sum 43.9 LSB = 4.1e-8).
+ * |err B_i| <= 2.5, 6.0, 9.4, -, 9.4, 6.0, 2.5 (sum 35.8 LSB = 3.3e-8).
  * Every product rounds at 2^32 (umh) or from its high word: a product rounded at 2^(32 - k)
  * is the same value as one operand scaled by 2^k rounded at 2^32, and for 0 < s < 1 the
  * scaled operands fit uint32: S = 4 s, T = 4 t = 2^32 - S (< 2^32), 4 s^2, 4 t^2 (s^2, t^2 <=
- * 2^30 - 2), 2 u (u <= 2^30), 4 t^4; round(p / 2^34) = (hi + 2) >> 2 and round(p /
- * 2^36) = (hi + 8) >> 4 for p = hi 2^32 + lo. For 0 < s < 1 only (returned doubled, Q.31:
+ * 2^30 - 2), 2 u (u <= 2^30), 4 s^4, 4 t^4; round(p / 2^34) = (hi + 2) >> 2 for p = hi
+ * 2^32 + lo. For 0 < s < 1 only (returned doubled, Q.31:
  * the dot kernel's sums are then high words); the ends s = 0, s = 1 (the unit vectors) are
  * taken by the caller (outputs); s is clamped to [0, 1] (ctl_phase, fw_est). */
 static inline void basis6(q1_30_t s, int32_t B[6])
@@ -94,20 +95,20 @@ static inline void basis6(q1_30_t s, int32_t B[6])
     const int32_t s2x = (int32_t)(s2 * 2u), t2x = (int32_t)(t2 * 2u); /* s^2, t^2 <= 2^30 - 2 */
     const uint32_t s4 = (uint32_t)fx_mulhr(s2x, s2x), t4 = (uint32_t)fx_mulhr(t2x, t2x);
     const uint32_t u2 = umh(u << 1, u << 1);         /* Q.34 (u = 2^30 at s = 1/2: unsigned) */
-    const uint64_t p2 = (uint64_t)u2 * t2, p3 = (uint64_t)u2 * u, p4 = (uint64_t)u2 * s2;
+    const uint64_t p2 = (uint64_t)u2 * t2, p4 = (uint64_t)u2 * s2;
     /* 2 B_i (Q.31; B_i < 1 for 0 < s < 1, so 2 B_i < 2^31): the factor 2 with the binomial */
     B[0] = (int32_t)(2u * (uint32_t)fx_mulhr((int32_t)(t4 * 2u), t2x));
     B[1] = (int32_t)(12u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)t4));
     B[2] = (int32_t)(30u * (((uint32_t)(p2 >> 32) + 2u) >> 2));
-    B[3] = (int32_t)(40u * (((uint32_t)(p3 >> 32) + 8u) >> 4));
-    B[4] = (int32_t)(30u * (((uint32_t)(p4 >> 32) + 2u) >> 2));
-    B[5] = (int32_t)(12u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)s4));
+    B[3] = (int32_t)(30u * (((uint32_t)(p4 >> 32) + 2u) >> 2));   /* B4 */
+    B[4] = (int32_t)(12u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)s4)); /* B5 */
+    B[5] = (int32_t)(2u * (uint32_t)fx_mulhr((int32_t)(s4 * 2u), s2x)); /* B6 */
 }
 
-/* The six Bezier sums of a tick: the high word of acc[m] = off + sum_{i<6} w[i] B_i for the
+/* The six Bezier sums of a tick: the high word of acc[m] = off + sum_{i != 3} w[i] B_i for the
  * weight sets in memory order m = (w0 k0, w0 k1, w1 k0, w1 k1, w2 k0, w2 k1), with the weights
  * and the basis both doubled (w = 2 (alpha_i - c), B = 2 B_i) and off = c 2^32 + 2^31 (the
- * set's offset c = alpha_6 and the rounding half: ctl_prepare), so hi(acc) = c +
+ * set's offset c = alpha_3 and the rounding half: ctl_prepare), so hi(acc) = c +
  * round(sum_i (alpha_i - c) B_i / 2^30), half up: the same value as (c 2^30 + 2^29 +
  * sum (alpha_i - c) B_i) >> 30. R = max |alpha_i - c| < 2^30 and |c| + R <= 2^31 - 2^10
  * (ctl_prepare), sum B_i <= 2^30 + 2^7: |acc| <= |c| 2^32 + 4 R (2^30 + 2^7) + 2^31 < 2^63. */
@@ -195,16 +196,16 @@ static inline bool x2_ok(int32_t x, int32_t *r)
     return x <= (INT32_MAX >> 1) && x >= (INT32_MIN >> 1);
 }
 
-/* The six sums at the ends of the step (s = 0: B = e0, s = 1: B = e6; 2 B_0 = 2^31 does not
- * fit the kernel's operands): c + (alpha_0 - c), i.e. hi(off) + w_0 / 2 (w_0 is even), at
- * s = 0 and c = alpha_6, i.e. hi(off), at s = 1: the values the sums take there. */
+/* The six sums at the ends of the step (s = 0: B = e0, s = 1: B = e6; 2 B_i = 2^31 does not
+ * fit the kernel's operands): c + (alpha_i - c), i.e. hi(off) + w_i / 2 (w_i is even; stored
+ * first and last), the values the sums take there. */
 static void __attribute__((noinline)) ends(const ctl_prep_t *p, q1_30_t s, int32_t sum30[6])
 {
-    const bool start = s <= 0;
+    const int i = s <= 0 ? 0 : GAIT_MAX_DEGREE - 1;
     for (int k = 0; k < 2; k++) {
-        sum30[k] = hi32(p->off_hw[k][0]) + (start ? p->w0_rad[k][0] / 2 : 0);
-        sum30[2 + k] = hi32(p->off_hw[k][1]) + (start ? p->w1_rad[k][0] / 2 : 0);
-        sum30[4 + k] = hi32(p->off_hw[k][2]) + (start ? p->w2_rad[k][0] / 2 : 0);
+        sum30[k] = hi32(p->off_hw[k][0]) + p->w0_rad[k][i] / 2;
+        sum30[2 + k] = hi32(p->off_hw[k][1]) + p->w1_rad[k][i] / 2;
+        sum30[4 + k] = hi32(p->off_hw[k][2]) + p->w2_rad[k][i] / 2;
     }
 }
 

@@ -84,21 +84,22 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
             w[2][i] = psat(-mr(d2m, sp2, 27u), &bad);
         }
         int32_t *dst[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
-        for (int j = 0; j < 3; j++) { /* offset c = the last weight (B_6's term vanishes) */
-            const int32_t c = w[j][GAIT_MAX_DEGREE];
+        for (int j = 0; j < 3; j++) { /* offset c = the middle weight (B_3's term vanishes) */
+            const int32_t c = w[j][CTL_MID];
             /* the dot kernel's sums are high words (ctl_fast.c): it needs R = max |w_i - c|
              * < 2^30 (w stored doubled: every weight within 2 rad, 16 rad/s, 256 rad/s^2 of
-             * the last one) and |c| + R <= 2^31 - 2^10 (the weights inside int32 with a
+             * the middle one) and |c| + R <= 2^31 - 2^10 (the weights inside int32 with a
              * margin for the basis rounding: the 64-bit sums then never overflow) */
             int64_t r = 0;
-            for (int32_t i = 0; i < GAIT_MAX_DEGREE; i++) {
+            for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
                 const int64_t d = (int64_t)w[j][i] - c;
                 r = (d > r) ? d : (-d > r) ? -d : r;
             }
-            if (r >= CTL_END_SPAN || (c < 0 ? -(int64_t)c : (int64_t)c) + r > INT32_MAX - 1023) bad = 1;
-            for (int32_t i = 0; i < GAIT_MAX_DEGREE; i++) {
+            if (r >= CTL_MID_SPAN || (c < 0 ? -(int64_t)c : (int64_t)c) + r > INT32_MAX - 1023) bad = 1;
+            for (int32_t i = 0, o = 0; i <= GAIT_MAX_DEGREE; i++) {
+                if (i == CTL_MID) continue; /* stored: i = 0, 1, 2, 4, 5, 6 */
                 const int64_t dw = ((int64_t)w[j][i] - c) * 2; /* fits unless bad */
-                dst[j][i] = (dw > INT32_MAX || dw < INT32_MIN) ? 0 : (int32_t)dw;
+                dst[j][o++] = (dw > INT32_MAX || dw < INT32_MIN) ? 0 : (int32_t)dw;
             }
             p->off_hw[k][j] = (int64_t)c * ((int64_t)1 << 32) + ((int64_t)1 << 31);
         }

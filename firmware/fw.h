@@ -37,7 +37,7 @@ typedef enum {
     FW_ECMD = -11,     /* unknown command */
     FW_EHAL = -12,     /* a HAL call failed (fw_run: hal_wait_next_tick error) */
     FW_EMODEL = -13,   /* fw_set_model_params: parameters not physical or not consistent */
-    FW_EGAITRANGE = -14 /* fw_init: Bezier points beyond the fast law's ranges (ctl.h: CTL_END_SPAN) */
+    FW_EGAITRANGE = -14 /* fw_init: Bezier points beyond the fast law's ranges (ctl.h: CTL_MID_SPAN) */
 } fw_err_t;
 
 typedef enum { FW_CTL_HZD = 0, FW_CTL_CTC = 1 } fw_ctl_t;
@@ -122,7 +122,7 @@ fw_err_t fw_gait_validate(const gait_fx_t *gait);
 
 /* Validate and copy cfg and gait into fw (model parameters: MODEL_FX_PARAMS_DEFAULT),
  * state INIT, counters zero. FW_EGAITRANGE when the gait's Bezier points lie beyond the
- * fast law's ranges (ctl_prepare: ctl.h, CTL_END_SPAN). On error fw is left in state FAULT
+ * fast law's ranges (ctl_prepare: ctl.h, CTL_MID_SPAN). On error fw is left in state FAULT
  * with no cause. */
 fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait);
 

@@ -70,7 +70,7 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
     fw->gains.kp_per_s2 = cfg->kp_per_s2;
     fw->gains.kd_per_s = cfg->kd_per_s;
     ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep);
-    if (fw->prep.bad) return FW_EGAITRANGE; /* beyond the fast law's ranges (ctl.h: CTL_END_SPAN) */
+    if (fw->prep.bad) return FW_EGAITRANGE; /* beyond the fast law's ranges (ctl.h: CTL_MID_SPAN) */
     fw_est_init(&fw->est, HAL_LEG_A);
     fw->last_now_us = 0;
     fw->have_last_now = false;

@@ -35,8 +35,8 @@ const char *fw_strerror(fw_err_t e)
     case FW_ELIMIT: return "a supervisor limit is out of range";
     case FW_EGAIT: return "gait: degree not in [3, 6], or theta1 range empty, or ds/dtheta1 inconsistent";
     case FW_EGAITRANGE:
-        return "gait: a Bezier point lies 2 rad or more from its curve's last point (or b' s', b'' s'^2 points 16 rad/s, "
-               "256 rad/s^2 from theirs): beyond the firmware's law";
+        return "gait: a Bezier point lies 2 rad or more from its curve's middle point (or b' s', b'' s'^2 points 16 rad/s, "
+               "256 rad/s^2 from theirs; after elevation to degree 6): beyond the firmware's law";
     case FW_ESTATE: return "command not valid in the current state";
     case FW_ECMD: return "unknown command";
     case FW_EHAL: return "a HAL call failed";

@@ -262,8 +262,9 @@ int gait_to_fx(const gait_t *g, gait_fx_t *out, char *err, size_t n)
     ctl_prepare(&fx, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
     if (prep.bad)
         return fail(err, n,
-                    "a Bezier point lies 2 rad or more from its curve's last point (or a point of b' s' or b'' s'^2 16 rad/s "
-                    "or 256 rad/s^2 from theirs): beyond the firmware's law (firmware/ctl.h CTL_END_SPAN)");
+                    "a Bezier point lies 2 rad or more from its curve's middle point (or a point of b' s' or b'' s'^2 16 "
+                    "rad/s or 256 rad/s^2 from theirs; after elevation to degree 6): beyond the firmware's law "
+                    "(firmware/ctl.h CTL_MID_SPAN)");
     *out = fx;
     return 0;
 }

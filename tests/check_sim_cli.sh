@@ -31,8 +31,8 @@ check --frobnicate;         grep -q -- "unknown option '--frobnicate' (argument 
 check --gait "$T/none.gait"; grep -q -- "--gait: .*none.gait" "$T/err" || fail "missing gait file"
 printf 'degree 5\ntheta1_plus -0.3\ntheta1_minus 0.3\nalpha_torso 1 2\n' > "$T/bad.gait"
 check --gait "$T/bad.gait"; grep -q -- "bad.gait:4" "$T/err" || { cat "$T/err"; fail "bad gait file: no line number"; }
-# a gait the firmware's law cannot hold (the torso's first point 2.1 rad from its last): named, refused at load
-printf 'degree 3\ntheta1_plus -0.3\ntheta1_minus 0.3\nalpha_torso 2.6 0.5 0.5 0.5\nalpha_swing 0.3 0.3 -0.3 -0.3\n' > "$T/wide.gait"
+# a gait the firmware's law cannot hold (the torso's first point 2.1 rad from its middle one): named, refused at load
+printf 'degree 3\ntheta1_plus -0.3\ntheta1_minus 0.3\nalpha_torso 2.7 0.5 0.5 0.5\nalpha_swing 0.3 0.3 -0.3 -0.3\n' > "$T/wide.gait"
 check --gait "$T/wide.gait"; grep -q -- "wide.gait: .*beyond the firmware's law" "$T/err" || { cat "$T/err"; fail "wide gait: not refused by name"; }
 check --log /nonexistent-dir/x.csv --steps 1; grep -q "/nonexistent-dir/x.csv" "$T/err" || fail "unwritable log"
 echo "ok"

@@ -208,7 +208,7 @@ static void test_phase_is_zero_one_at_the_ends_and_clamped(void **state)
 /*
  * The fused law's Bezier (ctl_prepare: gait elevated to degree 6, derivative weights
  * differenced, scaled by s', s'^2 and elevated to degree 6, each weight set stored minus
- * its last weight c; ctl_law_fast: B_0..B_5 of the degree-6 Bernstein basis from 12 rounded
+ * its middle weight c; ctl_law_fast: all but B_3 of the degree-6 Bernstein basis from 12 rounded
  * products and three six-term dot products per output) against the double Bernstein sums. Read through the
  * law: with q = 0, y_k = -b_k(s), h1_k = -b_k'(s) s'; the curvature -b_k'' s'^2 dtheta1^2
  * is lf2h_k(dtheta1 = 1) - lf2h_k(dtheta1 = 0) for the law without Coriolis (the rest of
@@ -216,9 +216,9 @@ static void test_phase_is_zero_one_at_the_ends_and_clamped(void **state)
  * exact).
  * Bounds. Basis: each B_i = C(6, i) x (a product of two factors rounded once), the
  * factors s^2, t^2 (0.5 LSB of Q1.30), s^4, t^4 (1.5), u = s t (Q.32: 0.125), u^2 (Q.34:
- * 0.094): |err B_i| <= 2.5, 6.0, 9.4, 10.6, 9.4, 6.0 LSB for i < 6, sum E = 43.9 LSB of
- * Q1.30 (B_6 is not computed). A sum c + sum_{i<6} w_i B_i then errs by <= max_i |w_i| E
- * 2^-30 (|w_i| = distance to the last weight c) + the weights' own rounding (0.5 LSB of their format; w1 and w2 are scaled
+ * 0.094): |err B_i| <= 2.5, 6.0, 9.4, -, 9.4, 6.0, 2.5 LSB for i != 3, sum E = 35.8 LSB of
+ * Q1.30 (B_3 is not computed). A sum c + sum_{i != 3} w_i B_i then errs by <= max_i |w_i| E
+ * 2^-30 (|w_i| = distance to the middle weight c) + the weights' own rounding (0.5 LSB of their format; w1 and w2 are scaled
  * by s' from a value rounded to 0.5 LSB: + 0.5 s', + 0.5 s'^2 LSB) + 0.5 LSB final
  * rounding (the degree elevation in Q.45 adds < 2^-40 rad). The spreads below keep b'
  * inside Q5.26 and b'' s'^2 inside Q9.22.
@@ -269,12 +269,12 @@ static void test_fast_law_bezier_matches_bernstein_reference(void **state)
                 lo = fmin(lo, a[k][i]);
                 hi = fmax(hi, a[k][i]);
             }
-            /* largest |w_i - c| (c = the last weight) of the three sets: the elevated points
+            /* largest |w_i - c| (c = the middle weight) of the three sets: the elevated points
              * stay in the hull of the old ones, so the spread of alpha (hi - lo), twice the
              * largest of M times its differences (|.| <= M (hi - lo) s') and twice the largest
              * of M (M - 1) times its second differences (|.| <= 2 M (M - 1) (hi - lo) s'^2) */
             const double r0 = hi - lo, r1 = 2.0 * GAIT_MAX_DEGREE * r0 * sp;
-            const double r2 = 4.0 * GAIT_MAX_DEGREE * (GAIT_MAX_DEGREE - 1) * r0 * sp * sp, e = 43.9 / 1073741824.0;
+            const double r2 = 4.0 * GAIT_MAX_DEGREE * (GAIT_MAX_DEGREE - 1) * r0 * sp * sp, e = 35.8 / 1073741824.0;
             const double tol_b = r0 * e + 1.0 * P29 + 1e-12;
             const double tol_h = r1 * e + (1.0 + 0.5 * sp) * P26 + 1e-12;
             const double tol_c = r2 * e + (1.0 + 0.5 * sp * sp) * P22 + 1e-11;

@@ -213,15 +213,10 @@ static gait_fx_t singular_gait_scaled(double q[3], double lambda)
     test_singular_h(q, h);
     h[0] *= lambda;
     h[1] *= lambda;
-    /* the theta1 range narrowed three times around q[0] (s' x 3, the phase of q[0] still
-     * 0.5), so that the steep torso curve (h0 ~ 4.7 rad/s) spans less than the 2 rad the
-     * fast law takes (CTL_END_SPAN) */
-    sp *= 3.0;
-    g.theta1_plus_rad = (q2_29_t)lround((q[0] - 0.5 / sp) / P29);
-    g.theta1_minus_rad = (q2_29_t)lround((q[0] + 0.5 / sp) / P29);
-    g.ds_dtheta1_per_rad = (q5_26_t)lround(sp / P26);
     double slope[2] = {-h[0] / sp, -h[1] / sp}, mid[2] = {q[2], q[1]};
-    assert_true(fabs(slope[0]) < 1.9 && fabs(slope[1]) < 1.9); /* inside CTL_END_SPAN */
+    /* inside Q5.26, and the linear curves within 2 rad of their middle points (CTL_MID_SPAN:
+     * the torso's spans 3.7 rad) */
+    assert_true(fabs(slope[0]) < 3.9 && fabs(slope[1]) < 3.9);
     g.degree = 3;
     for (int k = 0; k < 2; k++)
         for (int i = 0; i <= 6; i++)
@@ -356,7 +351,7 @@ static void test_numeric_fault_returns_zero_outputs(void **state)
     assert_int_equal(ctl_law_fast(&prep, true, &x, &t, &out), CTL_ENUMERIC);
     assert_memory_equal(&out, &zero, sizeof out);
     /* (3) weights within 2^10 LSB of int32's end (beyond the margin the dot kernel's 64-bit
-     * sums need, CTL_END_SPAN) are refused at prepare time: a constant output at 4 rad minus
+     * sums need, CTL_MID_SPAN) are refused at prepare time: a constant output at 4 rad minus
      * 100 LSB; at 3.9 rad it is accepted */
     g = GAIT_BOOK;
     for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[0][i] = INT32_MAX - 100;
@@ -365,18 +360,19 @@ static void test_numeric_fault_returns_zero_outputs(void **state)
     for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[0][i] = FX_Q2_29(3.9);
     ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
     assert_false(prep.bad);
-    /* (4) a weight set whose points lie 2 rad (CTL_END_SPAN = 2^30 LSB of Q2.29) or more from
-     * its last one is refused (the doubled weights would not fit int32); one LSB less is
-     * accepted. A linear torso curve of degree 3 (elevated to 6 it stays linear: the first
-     * point is the farthest from the last; its derivative sets are constant) */
-    for (int32_t span = CTL_END_SPAN - 1; span <= CTL_END_SPAN; span++) {
+    /* (4) a weight set with a point 2 rad (CTL_MID_SPAN = 2^30 LSB of Q2.29) or more from its
+     * middle one (w_3) is refused (the doubled weights would not fit int32); one LSB less is
+     * accepted. A torso curve of degree 6 (no elevation: the points are the weights) constant
+     * at -1 rad but for its first point; its derivative sets stay inside their spans (b' s'
+     * within 15.3 rad/s, b'' s'^2 within 97 rad/s^2 of their middle points) */
+    for (int32_t span = CTL_MID_SPAN - 1; span <= CTL_MID_SPAN; span++) {
         g = GAIT_BOOK;
-        g.degree = 3;
-        const q2_29_t last = FX_Q2_29(-1.0);
-        for (int i = 0; i <= GAIT_MAX_DEGREE; i++)
-            g.alpha_rad[0][i] = (i <= 3) ? (q2_29_t)(last + (int32_t)(((int64_t)span * (3 - i)) / 3)) : 0;
+        g.degree = GAIT_MAX_DEGREE;
+        for (int k = 0; k < 2; k++)
+            for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[k][i] = FX_Q2_29(-1.0);
+        g.alpha_rad[0][0] = FX_Q2_29(-1.0) + span;
         ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
-        assert_int_equal(prep.bad, span >= CTL_END_SPAN);
+        assert_int_equal(prep.bad, span >= CTL_MID_SPAN);
     }
 }
 

@@ -206,15 +206,17 @@ static void test_config_validation_names_each_bad_field(void **state)
     assert_int_equal(fw_init(&fw, &c, &g), FW_EGAIT);
     g = GAIT_BOOK; g.ds_dtheta1_per_rad = FX_Q5_26(1.3); /* not 1 / (pi/4) = 1.273 */
     assert_int_equal(fw_init(&fw, &c, &g), FW_EGAIT);
-    /* a torso curve whose first point lies 2.05 rad from its last: beyond the fast law's
-     * range (ctl_prepare, CTL_END_SPAN = 2 rad); refused at fw_init, not at the first tick */
+    /* a torso curve constant at 0.5 rad but for its first point, 2.05 rad above (elevated to
+     * degree 6 the middle point stays 0.5): beyond the fast law's range (ctl_prepare,
+     * CTL_MID_SPAN = 2 rad); refused at fw_init, not at the first tick */
     g = GAIT_BOOK;
-    g.alpha_rad[0][0] = g.alpha_rad[0][g.degree] + FX_Q2_29(2.05);
+    for (int i = 0; i <= g.degree; i++) g.alpha_rad[0][i] = FX_Q2_29(0.5);
+    g.alpha_rad[0][0] = FX_Q2_29(0.5) + FX_Q2_29(2.05);
     assert_int_equal(fw_init(&fw, &c, &g), FW_EGAITRANGE);
     fw_telemetry_t t;
     fw_get_telemetry(&fw, &t);
     assert_int_equal(t.state, FW_STATE_FAULT);
-    g.alpha_rad[0][0] = g.alpha_rad[0][g.degree] + FX_Q2_29(1.95);
+    g.alpha_rad[0][0] = FX_Q2_29(0.5) + FX_Q2_29(1.95);
     assert_int_equal(fw_init(&fw, &c, &g), FW_OK);
     g = GAIT_BOOK; g.ds_dtheta1_per_rad = FX_Q5_26(1.3);
     assert_int_equal(fw_init(NULL, &c, &g), FW_ENULL);
@@ -476,13 +478,7 @@ static gait_fx_t singular_gait(double q[3], double dq[3])
     gait_state(0.5, q, dq);
     double h[2];
     test_singular_h(q, h);
-    /* the theta1 range narrowed three times around q[0] (s' x 3, the phase of q[0] still
-     * 0.5): the steep torso curve then spans less than the 2 rad the fast law takes
-     * (CTL_END_SPAN; fw_init refuses a gait beyond it) */
-    double sp = 3.0 * g.ds_dtheta1_per_rad * P26, mid[2] = {q[2], q[1]};
-    g.theta1_plus_rad = rad(q[0] - 0.5 / sp);
-    g.theta1_minus_rad = rad(q[0] + 0.5 / sp);
-    g.ds_dtheta1_per_rad = (q5_26_t)lround(sp / P26);
+    double sp = g.ds_dtheta1_per_rad * P26, mid[2] = {q[2], q[1]};
     g.degree = 3;
     for (int k = 0; k < 2; k++) {
         double slope = -h[k] / sp;
