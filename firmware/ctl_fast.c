@@ -315,11 +315,12 @@ static bool __attribute__((noinline)) scale_recip_wide(int32_t n, int32_t r, uns
  * rounding error <= 2^-30), then u = round(nh r / 2^(ea - 1 - t)) saturated to int32 (the sign
  * of n / det beyond it); a shift below 1 means |u| >= 2^59 (saturated). Relative error < 1e-8
  * (r's 7e-9 and nh's): at most 5e-6 N m below the 512 N m the format holds. Instead of the
- * exact 64-bit division (ctl_div_round_sat: ~180 instructions a tick on the M4F, this ~30). */
+ * exact 64-bit division (ctl_div_round_sat with __udivmoddi4: ~84 instructions a call on the
+ * M4F; this ~63, make bench's bench_slow profile). */
 static int32_t __attribute__((noinline)) div_wide(int64_t n, int32_t r, unsigned ea)
 {
     const uint64_t an = n < 0 ? 0u - (uint64_t)n : (uint64_t)n; /* >= 2^53 - 2^21 */
-    const unsigned t = 64u - (unsigned)__builtin_clzll(an) - 30u; /* bits(|n|) - 30: in [23, 34] */
+    const unsigned t = 64u - (unsigned)__builtin_clzll(an) - 30u; /* bits(|n|) - 30: in [23, 33] */
     const int32_t nh = lo32(rs(n, t));
     const int32_t sat_v = ((n < 0) != (r < 0)) ? INT32_MIN : INT32_MAX;
     if (ea < t + 2u) return sat_v; /* ea - 1 - t < 1 */
