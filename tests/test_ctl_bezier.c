@@ -208,9 +208,9 @@ static void test_phase_is_zero_one_at_the_ends_and_clamped(void **state)
 /*
  * The fused law's Bezier (ctl_prepare: gait elevated to degree 6, derivative weights
  * differenced, scaled by s', s'^2 and elevated to degree 6, each weight set stored minus
- * its middle weight c; ctl_law_fast: all but B_3 of the degree-6 Bernstein basis from 12 rounded
- * products and three six-term dot products per output) against the double Bernstein sums. Read through the
- * law: with q = 0, y_k = -b_k(s), h1_k = -b_k'(s) s'; the curvature -b_k'' s'^2 dtheta1^2
+ * its middle weight c; ctl_law_fast: all but B_3 of the degree-6 Bernstein basis from 12
+ * rounded products and three six-term dot products per output) against the double Bernstein
+ * sums. Read through the law: with q = 0, y_k = -b_k(s), h1_k = -b_k'(s) s'; the curvature -b_k'' s'^2 dtheta1^2
  * is lf2h_k(dtheta1 = 1) - lf2h_k(dtheta1 = 0) for the law without Coriolis (the rest of
  * Lf^2 h does not depend on dtheta1; at dtheta1 = 1 the product with dtheta1^2 = 2^23 is
  * exact).
@@ -218,8 +218,8 @@ static void test_phase_is_zero_one_at_the_ends_and_clamped(void **state)
  * factors s^2, t^2 (0.5 LSB of Q1.30), s^4, t^4 (1.5), u = s t (Q.32: 0.125), u^2 (Q.34:
  * 0.094): |err B_i| <= 2.5, 6.0, 9.4, -, 9.4, 6.0, 2.5 LSB for i != 3, sum E = 35.8 LSB of
  * Q1.30 (B_3 is not computed). A sum c + sum_{i != 3} w_i B_i then errs by <= max_i |w_i| E
- * 2^-30 (|w_i| = distance to the middle weight c) + the weights' own rounding (0.5 LSB of their format; w1 and w2 are scaled
- * by s' from a value rounded to 0.5 LSB: + 0.5 s', + 0.5 s'^2 LSB) + 0.5 LSB final
+ * 2^-30 (|w_i| = distance to the middle weight c) + the weights' own rounding (0.5 LSB of
+ * their format; w1 and w2 are scaled by s' from a value rounded to 0.5 LSB: + 0.5 s', + 0.5 s'^2 LSB) + 0.5 LSB final
  * rounding (the degree elevation in Q.45 adds < 2^-40 rad). The spreads below keep b'
  * inside Q5.26 and b'' s'^2 inside Q9.22.
  */

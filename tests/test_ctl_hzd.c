@@ -351,7 +351,7 @@ static void test_numeric_fault_returns_zero_outputs(void **state)
     assert_int_equal(ctl_law_fast(&prep, true, &x, &t, &out), CTL_ENUMERIC);
     assert_memory_equal(&out, &zero, sizeof out);
     /* (3) weights within 2^10 LSB of int32's end (beyond the margin the dot kernel's 64-bit
-     * sums need, CTL_MID_SPAN) are refused at prepare time: a constant output at 4 rad minus
+     * sums need: |c| + R <= 2^31 - 2^10) are refused at prepare time: a constant output at 4 rad minus
      * 100 LSB; at 3.9 rad it is accepted */
     g = GAIT_BOOK;
     for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[0][i] = INT32_MAX - 100;
@@ -456,7 +456,7 @@ static void test_fast_law_slow_paths_match_reference(void **state)
         }
         if (fabs(ro.u_unsat_nm[0] * ro.det_lglfh) < 63.0 && fabs(ro.u_unsat_nm[1] * ro.det_lglfh) < 63.0) n_wide++;
     }
-    assert_true(n_wide >= 6); /* numerators below 64: the products, not the division */
+    assert_true(n_wide >= 6); /* numerators below 64: the wide scaling, not div_wide */
     /* (2) the book gait with output errors of 0.3 .. 0.6 rad (|v| up to 60 rad/s^2) */
     srand(777);
     rg = ref_gait_of(&GAIT_BOOK);
@@ -472,14 +472,15 @@ static void test_fast_law_slow_paths_match_reference(void **state)
         assert_int_equal(ctl_hzd(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
         assert_int_equal(ref_ctl_step(&rg, &rc, qd, dq, u_ref, &ro), 0);
         /* the numerators, from the law's own Lg Lf h and w = v - Lf^2 h */
-        const double w0 = (out.v_rad_s2[0] - out.lf2h_rad_s2[0]) * P23, w1 = (out.v_rad_s2[1] - out.lf2h_rad_s2[1]) * P23;
+        const double w0 = (out.v_rad_s2[0] - out.lf2h_rad_s2[0]) * P23;
+        const double w1 = (out.v_rad_s2[1] - out.lf2h_rad_s2[1]) * P23;
         const double n0 = out.lglfh[1][1] * P29 * 32.0 * w0 - out.lglfh[0][1] * P29 * 32.0 * w1;
         const double n1 = out.lglfh[0][0] * P29 * 32.0 * w1 - out.lglfh[1][0] * P29 * 32.0 * w0;
         if (fabs(n0) >= 64.0 || fabs(n1) >= 64.0) n_big++;
         const double scale = fmax(1.0, fmax(fabs(w0), fabs(w1)) / 60.0);
         for (int k = 0; k < 2; k++) assert_true(fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]) <= TOL_U_NM * scale);
     }
-    assert_true(n_big >= 20); /* the division path taken, not only the products */
+    assert_true(n_big >= 20); /* div_wide taken, not only the products */
     /* (3) */
     model_params_t light = MODEL_PARAMS_DEFAULT;
     light.m_kg /= 2.0;

@@ -16,7 +16,8 @@
  * 0.45 rad back (pitch - 0.45, inside the 1 rad fall limit) and the swing leg 0.7 rad back of
  * its reference (theta1 kept). The outputs' errors then give |v| near 45 and 70 rad/s^2 and,
  * on most ticks, a Cramer numerator of 64 or more (|u| >= 64 / |det Lg Lf h|), which the law
- * normalises before scaling by 1 / det (div_wide, ctl_fast.c); the torques saturate at u_max. Window 0 is empty (marker overhead); every other window is one such step. After it,
+ * normalises before scaling by 1 / det (div_wide, ctl_fast.c); the torques saturate at
+ * u_max. Window 0 is empty (marker overhead); every other window is one such step. After it,
  * outside the window, the law is evaluated again on the copy's estimate and the numerators
  * recomputed from its Lg Lf h and w = v - Lf^2 h (the law's own integers): the window is tagged
  * when they took that path (bench.sh prints the tagged ones), and the image prints how many.
