@@ -310,22 +310,32 @@ static bool __attribute__((noinline)) scale_recip_wide(int32_t n, int32_t r, uns
 }
 
 /* u = n / det (Q9.22) for a Cramer numerator n (Q.47, int64) too large for the Q.25 path
- * (|n| >= 2^53 - 2^21), with 1 / det = r 2^-ea (det Q5.26, r signed): u = 2 n r 2^-ea. n is
- * normalised to 31 bits, nh = round(n / 2^t) with t = bits(|n|) - 30 (|nh| <= 2^30, relative
- * rounding error <= 2^-30), then u = round(nh r / 2^(ea - 1 - t)) saturated to int32 (the sign
- * of n / det beyond it); a shift below 1 means |u| >= 2^59 (saturated). Relative error < 1e-8
- * (r's 7e-9 and nh's): at most 5e-6 N m below the 512 N m the format holds. Instead of the
- * exact 64-bit division (ctl_div_round_sat with __udivmoddi4: ~84 instructions a call on the
- * M4F; this ~63, make bench's bench_slow profile). */
+ * (|n| >= 2^53 - 2^21, so its high word h has |h| >= 2^21 - 1), with 1 / det = r 2^-ea (det
+ * Q5.26, r signed): u = 2 n r 2^-ea. n is normalised from its high word: z = clz(|h|) - 1 in
+ * [0, 10] (for h < 0 the leading ones, clz(~h)), nh = floor(n 2^z / 2^32) in +-[2^30, 2^31)
+ * (relative error < 2^-30), q = round(nh r / 2^32) (one SMMULR; |q| in [2^28, 2^30), relative
+ * error <= 2^-29), and u = q 2^k with k = 65 - z - ea: shifted left when k > 0 (saturated to
+ * int32 with the sign of n / det when it does not fit), rounded right when k < 0 (half up).
+ * Relative error about 1e-8 (r's 7e-9 and the two roundings): at most 5e-6 N m below the
+ * 512 N m the format holds. Instead of the exact 64-bit division (ctl_div_round_sat with
+ * __udivmoddi4: ~84 instructions a call on the M4F). */
 static int32_t __attribute__((noinline)) div_wide(int64_t n, int32_t r, unsigned ea)
 {
-    const uint64_t an = n < 0 ? 0u - (uint64_t)n : (uint64_t)n; /* >= 2^53 - 2^21 */
-    const unsigned t = 64u - (unsigned)__builtin_clzll(an) - 30u; /* bits(|n|) - 30: in [23, 33] */
-    const int32_t nh = lo32(rs(n, t));
-    const int32_t sat_v = ((n < 0) != (r < 0)) ? INT32_MIN : INT32_MAX;
-    if (ea < t + 2u) return sat_v; /* ea - 1 - t < 1 */
-    const int64_t v = rs(mul(nh, r), ea - 1u - t);
-    return fits(v) ? lo32(v) : sat_v;
+    const int32_t h = hi32(n);
+    const uint32_t ah = (uint32_t)(h ^ (h >> 31)); /* |h| (h >= 0) or |h| - 1: >= 2^21 - 2 */
+    const unsigned z = (unsigned)__builtin_clz(ah) - 1u; /* [0, 10] */
+    const int32_t nh = hi32((int64_t)((uint64_t)n << z)); /* the sign bit kept: |n 2^z| < 2^63 */
+    const int32_t q = fx_mulhr(nh, r);
+    const int k = 65 - (int)z - (int)ea; /* [-6, 34] */
+    if (k <= 0) {
+        const unsigned sh = (unsigned)-k;
+        return sh == 0u ? q : (q + (1 << (sh - 1u))) >> sh; /* |q| < 2^30: no overflow */
+    }
+    const int32_t sat_v = q < 0 ? INT32_MIN : INT32_MAX;
+    if (k >= 31) return sat_v; /* |q| >= 2^28 */
+    const int32_t lim = INT32_MAX >> k; /* q 2^k fits int32 exactly when -lim - 1 <= q <= lim */
+    if (q > lim || q < -lim - 1) return sat_v;
+    return (int32_t)((uint32_t)q << k);
 }
 
 /* Output k's Lf^2 h = c dtheta1^2 - H_k D^-1 bias, Q8.23, saturating quietly (*clipped),

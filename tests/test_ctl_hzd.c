@@ -407,7 +407,8 @@ static void test_recip_within_its_bound(void **state)
 
 /* The law's slow paths against the double reference: (1) |det Lg Lf h| in [0.1, 0.25), where
  * 1 / det scales by less than 2^32 (scale_recip_wide); (2) Cramer numerators of 64 or more
- * (|u| >= 64 / |det|: the numerators normalised, div_wide); (3) a model with det D < 32 (the masses
+ * (|u| >= 64 / |det|: the numerators normalised, div_wide), (2b) with |u| beyond 512 N m
+ * (saturated with its sign); (3) a model with det D < 32 (the masses
  * halved: det D scales with them squared, [12.7, 24.4]), the wide scaling of x1. The
  * tolerance is TOL_U_NM scaled by what these states amplify: the entries of (Lg Lf h)^-1
  * grow as 1 / |det| (0.5 / |det| against the gait's |det| >= 0.37, squared for the det's own
@@ -481,6 +482,32 @@ static void test_fast_law_slow_paths_match_reference(void **state)
         for (int k = 0; k < 2; k++) assert_true(fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]) <= TOL_U_NM * scale);
     }
     assert_true(n_big >= 20); /* div_wide taken, not only the products */
+    /* (2b) output errors of 1.0 .. 1.5 rad: |u| beyond 512 N m on some states, where the
+     * quotient saturates with its sign (every numerator here is >= 64: div_wide) */
+    int n_sat = 0;
+    for (int n = 0; n < 100; n++) {
+        double dq[3];
+        random_state(&rg, qf, dqf, qd, dq);
+        qf[2] += (q2_29_t)lround(urand(1.0, 1.5) / P29) * (n % 2 ? 1 : -1);
+        qf[1] += (q2_29_t)lround(urand(1.0, 1.5) / P29) * (n % 4 < 2 ? 1 : -1);
+        qd[2] = qf[2] * P29;
+        qd[1] = qf[1] * P29;
+        ctl_out_t out;
+        assert_int_equal(ctl_hzd(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
+        assert_int_equal(ref_ctl_step(&rg, &rc, qd, dq, u_ref, &ro), 0);
+        const double w0 = (out.v_rad_s2[0] - out.lf2h_rad_s2[0]) * P23;
+        const double w1 = (out.v_rad_s2[1] - out.lf2h_rad_s2[1]) * P23;
+        const double scale = fmax(1.0, fmax(fabs(w0), fabs(w1)) / 60.0);
+        for (int k = 0; k < 2; k++) {
+            if (fabs(ro.u_unsat_nm[k]) >= 512.0) {
+                assert_int_equal(out.u_nm[k], ro.u_unsat_nm[k] < 0 ? INT32_MIN : INT32_MAX);
+                n_sat++;
+            } else {
+                assert_true(fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]) <= TOL_U_NM * scale);
+            }
+        }
+    }
+    assert_true(n_sat >= 5);
     /* (3) */
     model_params_t light = MODEL_PARAMS_DEFAULT;
     light.m_kg /= 2.0;
