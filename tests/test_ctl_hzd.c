@@ -405,6 +405,44 @@ static void test_recip_within_its_bound(void **state)
     for (int k = 0; k < 1000000; k++) check_recip(1u + ((((uint32_t)rand() << 16) ^ (uint32_t)rand()) & 0x7FFFFFFEu));
 }
 
+/* n states near the book gait with output errors of lo .. hi rad (both signs) through the
+ * law and the double reference: u within TOL_U_NM scaled by |w| / 60 (at least 1), or, with
+ * sat_ok, saturated with its sign where the reference's |u| reaches 512 N m (*n_sat counts
+ * those); *n_big counts the states whose Cramer numerators (from the law's own Lg Lf h and
+ * w = v - Lf^2 h) reach 64. */
+static void large_errors(const ref_gait_t *rg, const ref_ctl_cfg_t *rc, double lo, double hi, int n_states, bool sat_ok,
+                         int *n_big, int *n_sat)
+{
+    for (int n = 0; n < n_states; n++) {
+        q2_29_t qf[3];
+        q5_26_t dqf[3];
+        double qd[3], dq[3], u_ref[2];
+        random_state(rg, qf, dqf, qd, dq);
+        qf[2] += (q2_29_t)lround(urand(lo, hi) / P29) * (n % 2 ? 1 : -1);
+        qf[1] += (q2_29_t)lround(urand(lo, hi) / P29) * (n % 4 < 2 ? 1 : -1);
+        qd[2] = qf[2] * P29;
+        qd[1] = qf[1] * P29;
+        ctl_out_t out;
+        ref_ctl_out_t ro;
+        assert_int_equal(ctl_hzd(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
+        assert_int_equal(ref_ctl_step(rg, rc, qd, dq, u_ref, &ro), 0);
+        const double w0 = (out.v_rad_s2[0] - out.lf2h_rad_s2[0]) * P23;
+        const double w1 = (out.v_rad_s2[1] - out.lf2h_rad_s2[1]) * P23;
+        const double n0 = out.lglfh[1][1] * P29 * 32.0 * w0 - out.lglfh[0][1] * P29 * 32.0 * w1;
+        const double n1 = out.lglfh[0][0] * P29 * 32.0 * w1 - out.lglfh[1][0] * P29 * 32.0 * w0;
+        if (fabs(n0) >= 64.0 || fabs(n1) >= 64.0) (*n_big)++;
+        const double scale = fmax(1.0, fmax(fabs(w0), fabs(w1)) / 60.0);
+        for (int k = 0; k < 2; k++) {
+            if (sat_ok && fabs(ro.u_unsat_nm[k]) >= 512.0) {
+                assert_int_equal(out.u_nm[k], ro.u_unsat_nm[k] < 0 ? INT32_MIN : INT32_MAX);
+                (*n_sat)++;
+            } else {
+                assert_true(fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]) <= TOL_U_NM * scale);
+            }
+        }
+    }
+}
+
 /* The law's slow paths against the double reference: (1) |det Lg Lf h| in [0.1, 0.25), where
  * 1 / det scales by less than 2^32 (scale_recip_wide); (2) Cramer numerators of 64 or more
  * (|u| >= 64 / |det|: the numerators normalised, div_wide), (2b) with |u| beyond 512 N m
@@ -461,52 +499,12 @@ static void test_fast_law_slow_paths_match_reference(void **state)
     /* (2) the book gait with output errors of 0.3 .. 0.6 rad (|v| up to 60 rad/s^2) */
     srand(777);
     rg = ref_gait_of(&GAIT_BOOK);
-    int n_big = 0;
-    for (int n = 0; n < 200; n++) {
-        double dq[3];
-        random_state(&rg, qf, dqf, qd, dq);
-        qf[2] += (q2_29_t)lround(urand(0.3, 0.6) / P29) * (n % 2 ? 1 : -1);
-        qf[1] += (q2_29_t)lround(urand(0.3, 0.6) / P29) * (n % 4 < 2 ? 1 : -1);
-        qd[2] = qf[2] * P29;
-        qd[1] = qf[1] * P29;
-        ctl_out_t out;
-        assert_int_equal(ctl_hzd(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
-        assert_int_equal(ref_ctl_step(&rg, &rc, qd, dq, u_ref, &ro), 0);
-        /* the numerators, from the law's own Lg Lf h and w = v - Lf^2 h */
-        const double w0 = (out.v_rad_s2[0] - out.lf2h_rad_s2[0]) * P23;
-        const double w1 = (out.v_rad_s2[1] - out.lf2h_rad_s2[1]) * P23;
-        const double n0 = out.lglfh[1][1] * P29 * 32.0 * w0 - out.lglfh[0][1] * P29 * 32.0 * w1;
-        const double n1 = out.lglfh[0][0] * P29 * 32.0 * w1 - out.lglfh[1][0] * P29 * 32.0 * w0;
-        if (fabs(n0) >= 64.0 || fabs(n1) >= 64.0) n_big++;
-        const double scale = fmax(1.0, fmax(fabs(w0), fabs(w1)) / 60.0);
-        for (int k = 0; k < 2; k++) assert_true(fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]) <= TOL_U_NM * scale);
-    }
+    int n_big = 0, n_sat = 0;
+    large_errors(&rg, &rc, 0.3, 0.6, 200, false, &n_big, &n_sat);
     assert_true(n_big >= 20); /* div_wide taken, not only the products */
     /* (2b) output errors of 1.0 .. 1.5 rad: |u| beyond 512 N m on some states, where the
      * quotient saturates with its sign (every numerator here is >= 64: div_wide) */
-    int n_sat = 0;
-    for (int n = 0; n < 100; n++) {
-        double dq[3];
-        random_state(&rg, qf, dqf, qd, dq);
-        qf[2] += (q2_29_t)lround(urand(1.0, 1.5) / P29) * (n % 2 ? 1 : -1);
-        qf[1] += (q2_29_t)lround(urand(1.0, 1.5) / P29) * (n % 4 < 2 ? 1 : -1);
-        qd[2] = qf[2] * P29;
-        qd[1] = qf[1] * P29;
-        ctl_out_t out;
-        assert_int_equal(ctl_hzd(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
-        assert_int_equal(ref_ctl_step(&rg, &rc, qd, dq, u_ref, &ro), 0);
-        const double w0 = (out.v_rad_s2[0] - out.lf2h_rad_s2[0]) * P23;
-        const double w1 = (out.v_rad_s2[1] - out.lf2h_rad_s2[1]) * P23;
-        const double scale = fmax(1.0, fmax(fabs(w0), fabs(w1)) / 60.0);
-        for (int k = 0; k < 2; k++) {
-            if (fabs(ro.u_unsat_nm[k]) >= 512.0) {
-                assert_int_equal(out.u_nm[k], ro.u_unsat_nm[k] < 0 ? INT32_MIN : INT32_MAX);
-                n_sat++;
-            } else {
-                assert_true(fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]) <= TOL_U_NM * scale);
-            }
-        }
-    }
+    large_errors(&rg, &rc, 1.0, 1.5, 100, true, &n_big, &n_sat);
     assert_true(n_sat >= 5);
     /* (3) */
     model_params_t light = MODEL_PARAMS_DEFAULT;
