@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "../firmware/ctl.h"
+#include "../firmware/fw.h"
 #include "../model/model_fx.h"
 
 #define LINE_MAX_CHARS 1024
@@ -258,13 +259,10 @@ int gait_to_fx(const gait_t *g, gait_fx_t *out, char *err, size_t n)
     /* the firmware's law takes it (fw_init would refuse it with FW_EGAITRANGE): its
      * preparation with the default model and gains (neither can make it bad) */
     ctl_prep_t prep;
-    const ctl_gains_t gains = {FX_Q16_15(100.0), FX_Q16_15(20.0)};
+    const fw_config_t c = fw_config_default();
+    const ctl_gains_t gains = {c.kp_per_s2, c.kd_per_s};
     ctl_prepare(&fx, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
-    if (prep.bad)
-        return fail(err, n,
-                    "a Bezier point lies 2 rad or more from its curve's middle point (or a point of b' s' or b'' s'^2 16 "
-                    "rad/s or 256 rad/s^2 from theirs; after elevation to degree 6): beyond the firmware's law "
-                    "(firmware/ctl.h CTL_MID_SPAN)");
+    if (prep.bad) return fail(err, n, "%s (firmware/ctl.h CTL_MID_SPAN)", fw_strerror(FW_EGAITRANGE));
     *out = fx;
     return 0;
 }
