@@ -9,7 +9,9 @@
 #include "gait_io.h"
 #include "gait_opt.h"
 #include "gait_zd.h"
+#include "lineio.h"
 #include "optval.h"
+#include "outcheck.h"
 
 static void usage(FILE *f)
 {
@@ -20,15 +22,20 @@ static void usage(FILE *f)
             "modes:\n"
             "  (default)          optimise; writes --out and --header\n"
             "  --book             write the book gait of model-notes.md (exact Bezier form)\n"
-            "  --check FILE       analyse FILE (zero dynamics, constraints); with --header also generate\n"
+            "  --check FILE       analyse FILE (zero dynamics, constraints); with --header also generate;\n"
+            "                     the check fails (exit 1) when the gait has no periodic orbit or does\n"
+            "                     not fit the firmware's formats (biped-sim would refuse it)\n"
             "options:\n"
-            "  --degree M         Bezier degree 4..6 (default 5; optimise only)\n"
-            "  --evals N          evaluation budget (default 4000)\n"
-            "  --g G              gravity m/s^2 (default 9.81)\n"
-            "  --out FILE         gait file to write (default host_sim/gaits/default.gait)\n"
+            "  --degree M         Bezier degree, a whole number 4..6 (default 5; optimise only)\n"
+            "  --evals N          evaluation budget, a whole number 10..1000000 (default 4000)\n"
+            "  --g G              gravity m/s^2, 0.1..100 (default 9.81)\n"
+            "  --out FILE         gait file to write (default host_sim/gaits/default.gait; not with --check)\n"
             "  --header FILE      firmware header to write (default firmware/gait_default.h; '-' for none)\n"
-            "  --name NAME        gait / macro name (GAIT_<NAME>_INIT; default 'default', 'book' with --book)\n"
+            "  --name NAME        gait / macro name (GAIT_<NAME>_INIT): 1 to 31 letters, digits or '_'\n"
+            "                     (default 'default', 'book' with --book, the file's name with --check)\n"
             "  --help             this text\n"
+            "exit: 0 done; 1 the gait file is unreadable, the checked gait fails, the optimisation failed\n"
+            "  or an output could not be written; 2 bad arguments\n"
             "examples:\n"
             "  build/host/biped-gait                       # takes a minute or two\n"
             "  build/host/biped-gait --book --out host_sim/gaits/book.gait --header firmware/gait_book.h\n"
@@ -92,6 +99,14 @@ static double num(const char *opt, const char *s, double lo, double hi)
     return optval_num_or_exit("biped-gait", opt, s, lo, hi);
 }
 
+static int whole(const char *opt, const char *s, double lo, double hi)
+{
+    return (int)optval_whole_or_exit("biped-gait", opt, s, lo, hi);
+}
+
+/* The command's exit: rc, or 1 when stdout could not be written. */
+static int done(int rc) { return outcheck_exit("biped-gait", rc, 1); }
+
 int main(int argc, char **argv)
 {
     gait_opt_cfg_t cfg;
@@ -106,24 +121,32 @@ int main(int argc, char **argv)
         }
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
-            return 0;
+            return done(0);
         } else if (!strcmp(argv[i], "--book")) book = 1;
         else if (!strcmp(argv[i], "--check")) check = argv[i = need(i, argc, argv)];
-        else if (!strcmp(argv[i], "--degree")) cfg.degree = (int)num("--degree", argv[i = need(i, argc, argv)], 4, 6);
-        else if (!strcmp(argv[i], "--evals")) cfg.max_evals = (int)num("--evals", argv[i = need(i, argc, argv)], 10, 1e6);
+        else if (!strcmp(argv[i], "--degree")) cfg.degree = whole("--degree", argv[i = need(i, argc, argv)], 4, 6);
+        else if (!strcmp(argv[i], "--evals")) cfg.max_evals = whole("--evals", argv[i = need(i, argc, argv)], 10, 1e6);
         else if (!strcmp(argv[i], "--g")) cfg.p.g_m_s2 = num("--g", argv[i = need(i, argc, argv)], 0.1, 100);
         else if (!strcmp(argv[i], "--out")) out = argv[i = need(i, argc, argv)];
         else if (!strcmp(argv[i], "--header")) header = argv[i = need(i, argc, argv)];
         else if (!strcmp(argv[i], "--name")) name = argv[i = need(i, argc, argv)];
         else {
-            fprintf(stderr, "biped-gait: unknown argument '%s' (see --help)\n", argv[i]);
+            char q[80];
+            fprintf(stderr, "biped-gait: unknown argument '%s' (see --help)\n", lineio_quote(q, sizeof q, argv[i]));
             return 2;
         }
     }
-    if (cfg.degree != (int)cfg.degree) return 2;
     gait_t g;
     gait_zd_t z;
     char err[300];
+    if (name && gait_name_check(name, err, sizeof err) != 0) {
+        fprintf(stderr, "biped-gait: --name %s\n", err);
+        return 2;
+    }
+    if (check && (book || out)) {
+        fprintf(stderr, "biped-gait: --check writes no gait file: not with %s\n", book ? "--book" : "--out");
+        return 2;
+    }
     const char *source = "?";
     if (check) {
         if (gait_read(check, &g, err, sizeof err) != 0) {
@@ -146,17 +169,27 @@ int main(int argc, char **argv)
         int rc = gait_opt_run(&cfg, &g, &z, stdout);
         if (rc < 0) {
             fprintf(stderr, "biped-gait: the optimisation failed\n");
-            return 1;
+            return done(1);
         }
         if (rc > 0) printf("biped-gait: WARNING: the best gait found violates a constraint (below)\n");
     }
-    if (strlen(name) >= sizeof g.name) return 2;
-    strcpy(g.name, name);
+    if (name != g.name) snprintf(g.name, sizeof g.name, "%s", name); /* checked above: it fits */
     if (gait_zd_analyse(&g, &cfg.p, 1000, &z) != 0) {
         fprintf(stderr, "biped-gait: cannot analyse the gait\n");
-        return 1;
+        return done(1);
     }
     summary(&g, &z, &cfg);
+    if (check) { /* what biped-sim refuses fails the check (sim_init.c: the orbit, gait_to_fx) */
+        gait_fx_t fx;
+        if (!z.ok) {
+            fprintf(stderr, "biped-gait: %s: no periodic orbit: %s\n", check, z.why);
+            return done(1);
+        }
+        if (gait_to_fx(&g, &fx, err, sizeof err) != 0) {
+            fprintf(stderr, "biped-gait: %s: %s\n", check, err);
+            return done(1);
+        }
+    }
     if (book || !check) {
         if (!book) fill_facts(&g, &z, cfg.p.g_m_s2);
         char comment[700];
@@ -165,7 +198,7 @@ int main(int argc, char **argv)
                       : "designed by the optimiser of host_sim/gait_opt.c (docs/gait.md)");
         if (gait_write(out, &g, comment, err, sizeof err) != 0) {
             fprintf(stderr, "biped-gait: %s\n", err);
-            return 1;
+            return done(1);
         }
         printf("wrote %s\n", out);
         source = out;
@@ -173,9 +206,9 @@ int main(int argc, char **argv)
     if (header && strcmp(header, "-") != 0) {
         if (gait_write_header(header, &g, name, source, cmdline, err, sizeof err) != 0) {
             fprintf(stderr, "biped-gait: %s\n", err);
-            return 1;
+            return done(1);
         }
         printf("wrote %s\n", header);
     }
-    return 0;
+    return done(0);
 }

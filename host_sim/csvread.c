@@ -8,6 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "infile.h"
+#include "lineio.h"
+
 void csvr_fail(csvr_t *r, const char *fmt, ...)
 {
     int n = snprintf(r->err, sizeof r->err, "%s:%lu: ", r->path, r->line);
@@ -62,9 +65,10 @@ int csvr_open(csvr_t *r, const char *path)
 {
     memset(r, 0, sizeof *r);
     r->path = path;
-    r->f = fopen(path, "r");
+    char why[120];
+    r->f = infile_open(path, why, sizeof why);
     if (r->f == NULL) {
-        snprintf(r->err, sizeof r->err, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(r->err, sizeof r->err, "%s: %s", path, why);
         return -1;
     }
     int rc = read_line(r, r->head);
@@ -121,14 +125,14 @@ int csvr_num(csvr_t *r, int col, double *out)
     if (col < 0 || col >= r->ncols) return 0;
     const char *s = r->field[col];
     if (s[0] == '\0') return 0;
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(s, &end);
-    while (end != NULL && (*end == ' ' || *end == '\t')) end++;
-    if (end == s || end == NULL || *end != '\0' || (errno == ERANGE && fabs(v) > 1.0)) {
-        csvr_fail(r, "column '%s' (field %d): '%.40s' is not a number", r->name[col], col + 1, s);
+    double v = 0.0;
+    const lineio_status_t st = lineio_number(s, &v);
+    if (st != LINEIO_OK) {
+        char q[48];
+        csvr_fail(r, "column '%s' (field %d): '%s' is not a %snumber", r->name[col], col + 1, lineio_quote(q, sizeof q, s),
+                  st == LINEIO_ENONFINITE ? "finite " : "");
         return -1;
     }
-    *out = isfinite(v) ? v : (double)NAN; /* nan/inf: treated as an empty cell */
+    *out = v;
     return 0;
 }

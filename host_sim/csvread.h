@@ -9,6 +9,7 @@
 /*
  * One header row of column names, then one record per line, fields separated by ','.
  * No quoting (the biped logs never need it). A trailing CR is ignored; blank lines are skipped.
+ * The file must be a regular file (infile_open).
  * A record must have exactly as many fields as the header. Lines longer than CSVR_MAX_LINE
  * bytes are errors. Memory: the reader is one fixed-size struct, no allocation.
  */
@@ -28,7 +29,8 @@ typedef struct {
     char err[CSVR_ERR_LEN];
 } csvr_t;
 
-/* Open path and read the header. Returns 0, or -1 with r->err set ("cannot open", "empty file", ...). */
+/* Open path and read the header. Returns 0, or -1 with r->err set ("cannot open", "not a regular
+ * file", "empty file", ...). */
 int csvr_open(csvr_t *r, const char *path);
 void csvr_close(csvr_t *r);
 
@@ -38,8 +40,9 @@ int csvr_col(const csvr_t *r, const char *name);
 /* Read the next record: 1 = a record, 0 = end of file, -1 = error (r->err names file:line). */
 int csvr_next(csvr_t *r);
 
-/* Field col of the current record as a number: 0 ok (*out = NaN for an empty cell, or col < 0),
- * -1 not a number (r->err: "file:line: column 'name' (field k): 'text' is not a number"). */
+/* Field col of the current record as a number (lineio_number's syntax: decimal, nothing around it):
+ * 0 ok (*out = NaN for an empty cell, or col < 0), -1 not a number or not finite ("inf", "nan",
+ * 1e999) (r->err: "file:line: column 'name' (field k): 'text' is not a [finite ]number"). */
 int csvr_num(csvr_t *r, int col, double *out);
 
 /* The raw text of field col ("" when col < 0). */

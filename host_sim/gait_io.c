@@ -13,6 +13,9 @@
 #include "../firmware/ctl.h"
 #include "../firmware/fw.h"
 #include "../model/model_fx.h"
+#include "infile.h"
+#include "lineio.h"
+#include "outcheck.h"
 
 #define LINE_MAX_CHARS 1024
 #define MAX_TOKENS 16
@@ -43,36 +46,76 @@ int gait_validate(const gait_t *g, char *err, size_t n)
     return 0;
 }
 
-/* Parse one number token; 0 ok. */
-static int parse_num(const char *tok, double *x)
-{
-    char *end;
-    errno = 0;
-    *x = strtod(tok, &end);
-    return (end == tok || *end != '\0' || errno == ERANGE || !isfinite(*x)) ? -1 : 0;
-}
+/* Parse one number token (lineio_number: decimal, finite); 0 ok. */
+static int parse_num(const char *tok, double *x) { return lineio_number(tok, x) == LINEIO_OK ? 0 : -1; }
+
+#define PI_RAD 3.14159265358979323846
+#define ANY 1e300 /* informative facts: any finite number */
 
 typedef struct {
     const char *key;
-    size_t off; /* offset of the double in gait_t */
+    size_t off;    /* offset of the double in gait_t */
+    double lo, hi; /* accepted range */
+    const char *unit;
 } num_key_t;
 
 static const num_key_t NUM_KEYS[] = {
-    {"theta1_plus", offsetof(gait_t, theta1_plus_rad)},
-    {"theta1_minus", offsetof(gait_t, theta1_minus_rad)},
-    {"dtheta1_minus", offsetof(gait_t, dtheta1_minus_rad_s)},
-    {"period", offsetof(gait_t, period_s)},
-    {"step_length", offsetof(gait_t, facts.step_length_m)},
-    {"speed", offsetof(gait_t, facts.speed_m_s)},
-    {"delta2", offsetof(gait_t, facts.delta2)},
-    {"peak_u1", offsetof(gait_t, facts.peak_u1_nm)},
-    {"peak_u2", offsetof(gait_t, facts.peak_u2_nm)},
-    {"min_clearance", offsetof(gait_t, facts.min_clearance_m)},
-    {"impact_fz", offsetof(gait_t, facts.impact_fz_ns)},
-    {"impact_friction", offsetof(gait_t, facts.impact_friction)},
-    {"g", offsetof(gait_t, facts.g_m_s2)},
+    {"theta1_plus", offsetof(gait_t, theta1_plus_rad), -PI_RAD, PI_RAD, " rad"},
+    {"theta1_minus", offsetof(gait_t, theta1_minus_rad), -PI_RAD, PI_RAD, " rad"},
+    /* the start of biped-sim's walk (sim_init.c), inside the firmware's rate format Q5.26 */
+    {"dtheta1_minus", offsetof(gait_t, dtheta1_minus_rad_s), -GAIT_IO_MAX_RATE_RAD_S, GAIT_IO_MAX_RATE_RAD_S, " rad/s"},
+    {"period", offsetof(gait_t, period_s), -ANY, ANY, ""},
+    {"step_length", offsetof(gait_t, facts.step_length_m), -ANY, ANY, ""},
+    {"speed", offsetof(gait_t, facts.speed_m_s), -ANY, ANY, ""},
+    {"delta2", offsetof(gait_t, facts.delta2), -ANY, ANY, ""},
+    {"peak_u1", offsetof(gait_t, facts.peak_u1_nm), -ANY, ANY, ""},
+    {"peak_u2", offsetof(gait_t, facts.peak_u2_nm), -ANY, ANY, ""},
+    {"min_clearance", offsetof(gait_t, facts.min_clearance_m), -ANY, ANY, ""},
+    {"impact_fz", offsetof(gait_t, facts.impact_fz_ns), -ANY, ANY, ""},
+    {"impact_friction", offsetof(gait_t, facts.impact_friction), -ANY, ANY, ""},
+    /* 0: unknown; else the gravity of biped-sim's and biped-gait's --g */
+    {"g", offsetof(gait_t, facts.g_m_s2), 0.0, GAIT_IO_MAX_G_M_S2, " m/s^2"},
 };
 #define N_NUM_KEYS (sizeof NUM_KEYS / sizeof NUM_KEYS[0])
+
+/* "x outside [lo, hi] unit" for key; -1. */
+static int out_of_range(char *err, size_t n, const char *where, const char *key, double x, const num_key_t *k)
+{
+    return fail(err, n, "%s%s %g outside [%.6g, %.6g]%s", where, key, x, k->lo, k->hi, k->unit);
+}
+
+static const num_key_t ALPHA_RANGE = {"alpha", 0, -PI_RAD, PI_RAD, " rad"};
+
+int gait_name_check(const char *name, char *err, size_t n)
+{
+    const size_t len = strlen(name);
+    int ok = len >= 1 && len <= GAIT_IO_MAX_NAME;
+    for (size_t i = 0; ok && i < len; i++) {
+        const unsigned char c = (unsigned char)name[i];
+        ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    }
+    if (ok) return 0;
+    char q[60];
+    return fail(err, n, "'%s' is not 1 to %d letters, digits or '_'", lineio_quote(q, sizeof q, name), GAIT_IO_MAX_NAME);
+}
+
+int gait_validate_file(const gait_t *g, char *err, size_t n)
+{
+    if (gait_validate(g, err, n) != 0) return -1;
+    char why[120];
+    if (g->name[0] != '\0' && gait_name_check(g->name, why, sizeof why) != 0) return fail(err, n, "name %s", why);
+    for (size_t i = 0; i < N_NUM_KEYS; i++) {
+        const num_key_t *k = &NUM_KEYS[i];
+        double x;
+        memcpy(&x, (const char *)g + k->off, sizeof x);
+        if (!(x >= k->lo && x <= k->hi)) return out_of_range(err, n, "", k->key, x, k);
+    }
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i <= g->degree; i++)
+            if (!(fabs(g->alpha_rad[k][i]) <= PI_RAD))
+                return out_of_range(err, n, "", k == 0 ? "alpha_torso" : "alpha_swing", g->alpha_rad[k][i], &ALPHA_RANGE);
+    return 0;
+}
 /* seen[] slots: numeric keys, then these */
 enum { SEEN_DEGREE = N_NUM_KEYS, SEEN_NAME, SEEN_TORSO, SEEN_SWING, SEEN_N };
 
@@ -103,11 +146,15 @@ static int parse_line(char **tok, int nt, gait_t *g, int seen[SEEN_N], const cha
     if (strcmp(key, "name") == 0) slot = SEEN_NAME;
     if (strcmp(key, "alpha_torso") == 0) slot = SEEN_TORSO;
     if (strcmp(key, "alpha_swing") == 0) slot = SEEN_SWING;
-    if (slot < 0) return fail(err, n, "%s:%d: unknown key '%s'", fn, ln, key);
+    char q[60], where[300];
+    snprintf(where, sizeof where, "%s:%d: ", fn, ln);
+    if (slot < 0) return fail(err, n, "%s:%d: unknown key '%s'", fn, ln, lineio_quote(q, sizeof q, key));
     if (seen[slot]) return fail(err, n, "%s:%d: key '%s' given twice", fn, ln, key);
     seen[slot] = ln;
     if (slot == SEEN_NAME) {
-        if (nt != 2 || strlen(tok[1]) >= sizeof g->name) return fail(err, n, "%s:%d: name: one word of at most %zu characters", fn, ln, sizeof g->name - 1);
+        char why[120];
+        if (nt != 2) return fail(err, n, "%s:%d: name: one word of 1 to %d letters, digits or '_'", fn, ln, GAIT_IO_MAX_NAME);
+        if (gait_name_check(tok[1], why, sizeof why) != 0) return fail(err, n, "%s:%d: name %s", fn, ln, why);
         memcpy(g->name, tok[1], strlen(tok[1]) + 1);
         return 0;
     }
@@ -115,20 +162,25 @@ static int parse_line(char **tok, int nt, gait_t *g, int seen[SEEN_N], const cha
         if (!seen[SEEN_DEGREE]) return fail(err, n, "%s:%d: %s before 'degree'", fn, ln, key);
         if (nt != g->degree + 2)
             return fail(err, n, "%s:%d: %s needs %d numbers (degree %d), got %d", fn, ln, key, g->degree + 1, g->degree, nt - 1);
-        for (int i = 0; i <= g->degree; i++)
-            if (parse_num(tok[i + 1], &g->alpha_rad[slot - SEEN_TORSO][i]) != 0)
-                return fail(err, n, "%s:%d: %s: '%s' is not a finite number", fn, ln, key, tok[i + 1]);
+        for (int i = 0; i <= g->degree; i++) {
+            double *a = &g->alpha_rad[slot - SEEN_TORSO][i];
+            if (parse_num(tok[i + 1], a) != 0)
+                return fail(err, n, "%s:%d: %s: '%s' is not a finite number", fn, ln, key, lineio_quote(q, sizeof q, tok[i + 1]));
+            if (!(fabs(*a) <= PI_RAD)) return out_of_range(err, n, where, key, *a, &ALPHA_RANGE);
+        }
         return 0;
     }
     double x;
     if (nt != 2) return fail(err, n, "%s:%d: %s takes exactly one number, got %d values", fn, ln, key, nt - 1);
-    if (parse_num(tok[1], &x) != 0) return fail(err, n, "%s:%d: %s: '%s' is not a finite number", fn, ln, key, tok[1]);
+    if (parse_num(tok[1], &x) != 0)
+        return fail(err, n, "%s:%d: %s: '%s' is not a finite number", fn, ln, key, lineio_quote(q, sizeof q, tok[1]));
     if (slot == SEEN_DEGREE) {
         if (x != floor(x) || x < 3 || x > GAIT_D_MAX_DEGREE)
             return fail(err, n, "%s:%d: degree must be an integer in 3..%d, got '%s'", fn, ln, GAIT_D_MAX_DEGREE, tok[1]);
         g->degree = (int)x;
         return 0;
     }
+    if (!(x >= NUM_KEYS[slot].lo && x <= NUM_KEYS[slot].hi)) return out_of_range(err, n, where, key, x, &NUM_KEYS[slot]);
     memcpy((char *)g + NUM_KEYS[slot].off, &x, sizeof x);
     return 0;
 }
@@ -166,13 +218,14 @@ int gait_parse(const char *text, const char *fn, gait_t *out, char *err, size_t 
 
 int gait_read(const char *path, gait_t *out, char *err, size_t n)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return fail(err, n, "%s: cannot open: %s", path, strerror(errno));
+    char why[120];
+    FILE *f = infile_open(path, why, sizeof why);
+    if (!f) return fail(err, n, "%s: %s", path, why);
     static char buf[GAIT_IO_MAX_BYTES + 1];
     size_t len = fread(buf, 1, sizeof buf, f);
     int rerr = ferror(f);
     fclose(f);
-    if (rerr) return fail(err, n, "%s: read error", path);
+    if (rerr) return fail(err, n, "%s: read error: %s", path, strerror(errno));
     if (len > GAIT_IO_MAX_BYTES) return fail(err, n, "%s: larger than %d bytes", path, GAIT_IO_MAX_BYTES);
     if (memchr(buf, '\0', len)) return fail(err, n, "%s: contains a NUL byte (not a text file)", path);
     buf[len] = '\0';
@@ -222,11 +275,13 @@ int gait_write_stream(FILE *f, const gait_t *g, const char *comment)
 
 int gait_write(const char *path, const gait_t *g, const char *comment, char *err, size_t n)
 {
+    char why[160];
+    if (gait_validate_file(g, why, sizeof why) != 0) return fail(err, n, "%s: not written: %s", path, why);
     FILE *f = fopen(path, "w");
     if (!f) return fail(err, n, "%s: cannot create: %s", path, strerror(errno));
-    int rc = gait_write_stream(f, g, comment);
-    if (fclose(f) != 0) rc = -1;
-    return rc ? fail(err, n, "%s: write error", path) : 0;
+    (void)gait_write_stream(f, g, comment);
+    if (outcheck_close(f, why, sizeof why) != 0) return fail(err, n, "%s: cannot write: %s", path, why);
+    return 0;
 }
 
 /* Round to nearest, ties away from zero, as FX_CONST does; -1 when out of int32. */
@@ -267,25 +322,36 @@ int gait_to_fx(const gait_t *g, gait_fx_t *out, char *err, size_t n)
     return 0;
 }
 
+/* Text inside a C comment: a star followed by a slash would end it and a control byte (a
+ * newline) would break the line, so they are written as star, space, slash and '?'. */
+static void comment_text(FILE *f, const char *t)
+{
+    for (const char *p = t; *p; p++) {
+        const unsigned char c = (unsigned char)*p;
+        if (c == '*' && p[1] == '/') fputs("* ", f);
+        else fputc(c < 0x20 || c == 0x7f ? '?' : c, f);
+    }
+}
+
 int gait_write_header(const char *path, const gait_t *g, const char *name, const char *source, const char *command,
                       char *err, size_t n)
 {
     gait_fx_t fx;
     char up[40];
-    size_t nl = strlen(name);
-    if (nl == 0 || nl >= sizeof up) return fail(err, n, "header name '%s' empty or too long", name);
-    for (size_t i = 0; i <= nl; i++) {
-        const unsigned char c = (unsigned char)name[i];
-        if (c && !isalnum(c) && c != '_') return fail(err, n, "header name '%s': only letters, digits, '_'", name);
-        up[i] = (char)toupper(c);
-    }
+    char why[120];
+    if (gait_name_check(name, why, sizeof why) != 0) return fail(err, n, "header name %s", why);
+    const size_t nl = strlen(name);
+    for (size_t i = 0; i <= nl; i++) up[i] = (char)toupper((unsigned char)name[i]);
     if (gait_to_fx(g, &fx, err, n) != 0) return -1;
     FILE *f = fopen(path, "w");
     if (!f) return fail(err, n, "%s: cannot create: %s", path, strerror(errno));
     fprintf(f, "/* gait_%s.h - the %s gait as firmware constants (GENERATED, do not edit) */\n", name, name);
     fprintf(f, "/* SPDX-License-Identifier: MIT */\n");
-    fprintf(f, "/* Generated from %s by: %s\n * (host_sim/gait_io.c gait_write_header). Values in rad; FX_Q2_29 rounds to nearest. */\n",
-            source, command);
+    fputs("/* Generated from ", f);
+    comment_text(f, source);
+    fputs(" by: ", f);
+    comment_text(f, command);
+    fputs("\n * (host_sim/gait_io.c gait_write_header). Values in rad; FX_Q2_29 rounds to nearest. */\n", f);
     fprintf(f, "#ifndef FIRMWARE_GAIT_%s_H\n#define FIRMWARE_GAIT_%s_H\n\n#include \"gait.h\"\n\n", up, up);
     fprintf(f, "#define GAIT_%s_INIT { \\\n    .degree = %d, \\\n    .alpha_rad = { \\\n", up, g->degree);
     for (int k = 0; k < 2; k++) {
@@ -299,7 +365,7 @@ int gait_write_header(const char *path, const gait_t *g, const char *name, const
     fprintf(f, "    .theta1_minus_rad = FX_Q2_29(%.17g), \\\n", g->theta1_minus_rad);
     fprintf(f, "    .ds_dtheta1_per_rad = FX_Q5_26(%.17g), \\\n}\n\n", 1.0 / (g->theta1_minus_rad - g->theta1_plus_rad));
     fprintf(f, "#endif /* FIRMWARE_GAIT_%s_H */\n", up);
-    if (fclose(f) != 0) return fail(err, n, "%s: write error", path);
+    if (outcheck_close(f, why, sizeof why) != 0) return fail(err, n, "%s: cannot write: %s", path, why);
     return 0;
 }
 

@@ -7,6 +7,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
 
@@ -19,17 +20,78 @@ static void say(char *why, size_t why_len, const char *fmt, ...)
     va_end(ap);
 }
 
-/* Copy token [s, e) into tok (truncated with "..." for messages). */
-static void token_text(const char *s, const char *e, char *tok, size_t tok_len)
+/* One byte as message text: itself, \\ or \xNN; returns the length written to piece (size 5). */
+static size_t quote_byte(unsigned char c, char piece[5])
 {
-    size_t n = (size_t)(e - s);
-    if (n + 1 > tok_len) {
-        memcpy(tok, s, tok_len - 4);
-        memcpy(tok + tok_len - 4, "...", 4);
-        return;
+    if (c == '\\') return (size_t)snprintf(piece, 5, "\\\\");
+    if (c < 0x20 || c > 0x7e) return (size_t)snprintf(piece, 5, "\\x%02x", c);
+    piece[0] = (char)c, piece[1] = '\0';
+    return 1;
+}
+
+/* [s, s + len) into dst (size n >= 8) as message text; "..." at the end when cut. */
+static char *quote_n(char *dst, size_t n, const char *s, size_t len)
+{
+    char piece[5];
+    size_t full = 0, o = 0;
+    for (size_t i = 0; i < len; i++) full += quote_byte((unsigned char)s[i], piece);
+    const int cut = full + 1 > n;
+    for (size_t i = 0; i < len; i++) {
+        const size_t k = quote_byte((unsigned char)s[i], piece);
+        if (cut && o + k + 4 > n) break; /* keep room for "..." and the NUL */
+        memcpy(dst + o, piece, k);
+        o += k;
     }
-    memcpy(tok, s, n);
-    tok[n] = '\0';
+    if (cut) memcpy(dst + o, "...", 4);
+    else dst[o] = '\0';
+    return dst;
+}
+
+char *lineio_quote(char *dst, size_t n, const char *src) { return quote_n(dst, n, src, strlen(src)); }
+
+/* Whether s is "inf", "infinity" or "nan" (any case), with an optional sign. */
+static int nonfinite_word(const char *s)
+{
+    if (*s == '+' || *s == '-') s++;
+    return strcasecmp(s, "inf") == 0 || strcasecmp(s, "infinity") == 0 || strcasecmp(s, "nan") == 0;
+}
+
+/* Length of a run of decimal digits at s. */
+static size_t digits(const char *s)
+{
+    size_t n = 0;
+    while (s[n] >= '0' && s[n] <= '9') n++;
+    return n;
+}
+
+lineio_status_t lineio_number(const char *s, double *out)
+{
+    if (nonfinite_word(s)) return LINEIO_ENONFINITE;
+    const char *p = s;
+    if (*p == '+' || *p == '-') p++;
+    size_t mant = digits(p);
+    p += mant;
+    if (*p == '.') {
+        const size_t frac = digits(p + 1);
+        mant += frac;
+        p += 1 + frac;
+    }
+    if (mant == 0) return LINEIO_ENUMBER;
+    if (*p == 'e' || *p == 'E') {
+        const char *q = p + 1;
+        if (*q == '+' || *q == '-') q++;
+        const size_t ex = digits(q);
+        if (ex == 0) return LINEIO_ENUMBER;
+        p = q + ex;
+    }
+    if (*p != '\0') return LINEIO_ENUMBER;
+    char *end = NULL;
+    errno = 0;
+    const double v = strtod(s, &end); /* the syntax above is a subset of strtod's decimal form */
+    if (end != p) return LINEIO_ENUMBER;
+    if (!isfinite(v)) return LINEIO_ENONFINITE;
+    *out = v; /* underflow (errno ERANGE with a tiny value) is accepted */
+    return LINEIO_OK;
 }
 
 /* Parse the token [s, e) as one finite double. */
@@ -37,26 +99,17 @@ static lineio_status_t parse_token(const char *s, const char *e, size_t field, d
                                    size_t why_len)
 {
     char tok[64], text[40];
-    token_text(s, e, text, sizeof text);
+    quote_n(text, sizeof text, s, (size_t)(e - s));
     if ((size_t)(e - s) >= sizeof tok) {
         say(why, why_len, "field %zu \"%s\" is not a number (too long)", field, text);
         return LINEIO_ENUMBER;
     }
     memcpy(tok, s, (size_t)(e - s));
     tok[e - s] = '\0';
-    char *end = NULL;
-    errno = 0;
-    const double v = strtod(tok, &end);
-    if (end == tok || *end != '\0') {
-        say(why, why_len, "field %zu \"%s\" is not a number", field, text);
-        return LINEIO_ENUMBER;
-    }
-    if (!isfinite(v)) {
-        say(why, why_len, "field %zu \"%s\" is not finite", field, text);
-        return LINEIO_ENONFINITE;
-    }
-    *out = v; /* underflow (errno ERANGE with a tiny value) is accepted */
-    return LINEIO_OK;
+    const lineio_status_t st = lineio_number(tok, out);
+    if (st == LINEIO_ENUMBER) say(why, why_len, "field %zu \"%s\" is not a number", field, text);
+    if (st == LINEIO_ENONFINITE) say(why, why_len, "field %zu \"%s\" is not finite", field, text);
+    return st;
 }
 
 lineio_status_t lineio_parse(const char *line, double *out, size_t n_min, size_t n_max, size_t *n_got, char *why,
@@ -97,13 +150,19 @@ void lineio_init(lineio_reader_t *r, FILE *in)
 }
 
 /* Read one physical line into r->buf (newline dropped). 1 = got a line, 0 = EOF,
- * -1 = too long, -2 = read error, -3 = a NUL byte in the line; the rest of a bad line
- * is always consumed, so reading can go on with the next line. */
+ * -1 = too long, -2 = read error, -3 = a NUL byte in the line, -4 = no newline in
+ * LINEIO_MAX_SKIP bytes; the rest of a bad line (up to LINEIO_MAX_SKIP bytes) is consumed,
+ * so reading can go on with the next line. */
 static int read_line(lineio_reader_t *r)
 {
     size_t n = 0;
+    long total = 0;
     int c, too_long = 0, nul = 0;
     while ((c = getc(r->in)) != EOF && c != '\n') {
+        if (++total > LINEIO_MAX_SKIP) {
+            r->line_no++;
+            return -4;
+        }
         if (c == '\0') nul = 1;
         if (n + 1 < sizeof r->buf)
             r->buf[n++] = (char)c;
@@ -127,6 +186,10 @@ lineio_status_t lineio_next(lineio_reader_t *r, double *out, size_t n_min, size_
         if (got == 0) return LINEIO_EOF;
         if (got == -2) {
             say(why, why_len, "read error");
+            return LINEIO_EIO;
+        }
+        if (got == -4) {
+            say(why, why_len, "no end of line in %ld bytes: input abandoned", LINEIO_MAX_SKIP);
             return LINEIO_EIO;
         }
         if (got == -1) {
