@@ -8,7 +8,9 @@
 #include <sys/stat.h>
 
 #include "csvread.h"
+#include "lineio.h"
 #include "optval.h"
+#include "outcheck.h"
 #include "plot_run.h"
 #include "svg.h"
 
@@ -38,8 +40,11 @@ static const char USAGE[] =
     "  dth1_rad_s u1_nm u2_nm tau_a_nm tau_b_nm energy_j ctl_s ctl_y1 ctl_y2. Impacts: where step\n"
     "  increases (or stance_leg changes). Geometry: stance foot (stance_x, 0), hip = foot +\n"
     "  r(sin th1, cos th1), torso mass = hip + l(sin th3, cos th3), swing foot = hip - r(sin th2, cos th2).\n"
+    "  Every number is decimal, finite and within +-1e9; an empty cell of a used column is a gap.\n"
+    "  The log must be a regular file (not a FIFO or a device).\n"
     "Memory is bounded: time plots keep min and max per time bucket (at most 4000 points a series).\n"
-    "Exit: 0 written, 2 bad arguments, unreadable or malformed log (file:line named), unwritable DIR.\n";
+    "Exit: 0 written, 2 bad arguments, unreadable or malformed log (file:line named), unwritable DIR\n"
+    "  or standard output.\n";
 
 /* ---- options ----------------------------------------------------------------------- */
 
@@ -54,7 +59,7 @@ static int parse(int argc, char **argv, plot_opts_t *o)
         double ms = 0.0;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             fputs(USAGE, stdout);
-            return 1;
+            return outcheck_report(PROG, stdout, "standard output") == 0 ? 1 : 2;
         } else if (strcmp(a, "-o") == 0) {
             if (val == NULL || val[0] == '\0') rc = optval_bad(PROG, a, val, "a directory");
             o->dir = val;
@@ -76,7 +81,9 @@ static int parse(int argc, char **argv, plot_opts_t *o)
             o->log = a;
             continue;
         } else {
-            fprintf(stderr, "biped-plot: more than one log given ('%s' and '%s'; try --help)\n", o->log, a);
+            char q1[80], q2[80];
+            fprintf(stderr, "biped-plot: more than one log given ('%s' and '%s'; try --help)\n",
+                    lineio_quote(q1, sizeof q1, o->log), lineio_quote(q2, sizeof q2, a));
             return 2;
         }
         if (rc != 0) return rc;
@@ -134,10 +141,10 @@ static int write_index(const plot_run_t *r, const plot_opts_t *o, char *err, siz
                 items[i][0], items[i][1]);
     }
     fputs("</body></html>\n", f);
-    int bad = ferror(f);
-    if (fclose(f) != 0) bad = 1;
-    if (bad) snprintf(err, err_len, "%s: write error: %s", path, strerror(errno));
-    return bad ? -1 : 0;
+    char why[120];
+    if (outcheck_close(f, why, sizeof why) == 0) return 0;
+    snprintf(err, err_len, "%s: cannot write: %s", path, why);
+    return -1;
 }
 
 static int make_dir(const char *dir, char *err, size_t err_len)
@@ -176,7 +183,7 @@ int main(int argc, char **argv)
 {
     plot_opts_t o = {NULL, NULL, -(double)INFINITY, (double)INFINITY, 0.15, 1.0, 0.5, 65.0};
     int rc = parse(argc, argv, &o);
-    if (rc != 0) return rc == 1 ? 0 : 2;
+    if (rc != 0) return rc == 1 ? 0 : 2; /* 1: --help written */
     plot_run_t *r = &RUN;
     r->w = 1e-4, r->ph_stride = 1, r->every_s = o.every_s;
     if (csvr_open(&CSV, o.log) != 0 || plot_read_log(r, &CSV, &o) != 0) {
@@ -186,7 +193,7 @@ int main(int argc, char **argv)
     }
     csvr_close(&CSV);
     plot_make_summary(r, o.log);
-    char err[4200];
+    char err[4400]; /* a path of up to 4095 bytes and the reason */
     if (write_all(r, &o, err, sizeof err) != 0) {
         fprintf(stderr, "biped-plot: %s\n", err);
         return 2;
@@ -195,5 +202,5 @@ int main(int argc, char **argv)
     if (r->every_s > o.every_s) printf("strobe: spacing raised to %.0f ms (at most %d figures)\n", 1e3 * r->every_s, NSTROBE);
     if (r->anim_truncated) printf("animation: the first %.0f s of the window only\n", NANIM * ANIM_DT_S);
     printf("%s/index.html\n", o.dir);
-    return 0;
+    return outcheck_exit(PROG, 0, 2);
 }

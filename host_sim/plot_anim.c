@@ -57,7 +57,7 @@ static void anim_ground(svg_t *s, const plot_run_t *r, double sc, double x0, dou
 {
     svg_line(s, x0 * sc, 0, x1 * sc, 0, "#444", 2.0, NULL);
     double step = 0.5;
-    while ((x1 - x0) / step > 4000.0) step *= 10.0; /* a crafted log with a huge stride */
+    for (int k = 0; k < 40 && (x1 - x0) / step > 4000.0; k++) step *= 10.0; /* a huge stride: |x| <= 1e9 m */
     double first = floor(x0 / step) * step;
     for (int i = 0; i <= 4002 && first + i * step <= x1; i++) {
         double x = first + i * step;

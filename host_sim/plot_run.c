@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "lineio.h"
 #include "plot_run.h"
 
 static const char *const SER_COL[NSER] = {"th1_rad", "th2_rad",  "th3_rad",  "dth1_rad_s", "u1_nm",  "u2_nm",
@@ -39,10 +40,13 @@ static void buckets_halve(plot_run_t *r)
 static void buckets_add(plot_run_t *r, double t, const double *v)
 {
     double k = floor((t - r->t0) / r->w);
-    while (k >= (double)NBUCKET) {
+    /* |t| <= PLOT_MAX_ABS: t - t0 <= 2e9 s is about 2^33 times the 2000 first buckets (1e-4 s): 64
+     * halvings always suffice */
+    for (int h = 0; h < 64 && k >= (double)NBUCKET; h++) {
         buckets_halve(r);
         k = floor((t - r->t0) / r->w);
     }
+    if (!(k < (double)NBUCKET)) k = (double)NBUCKET - 1.0;
     size_t i = k > 0.0 ? (size_t)k : 0;
     if (i + 1 > r->nb) r->nb = i + 1;
     for (int s = 0; s < NSER; s++) {
@@ -89,6 +93,15 @@ static void phase_add(plot_run_t *r, double t, double th1, double dth1, bool imp
     r->ph_x[r->ph_n] = th1, r->ph_y[r->ph_n] = dth1, r->ph_n++;
 }
 
+/* The first time on the grid next + k step (k = 0, 1, ...) after t, in one step (no loop: a
+ * long gap in the log, 1e9 s at 1 ms, is 1e12 grid points). */
+static double grid_after(double next, double t, double step)
+{
+    if (next > t) return next;
+    const double n = next + (floor((t - next) / step) + 1.0) * step;
+    return n > t ? n : t + step; /* rounding; t + step > t for |t| <= PLOT_MAX_ABS, step >= 1 ms */
+}
+
 static void frames_add(plot_run_t *r, const plot_frame_t *f)
 {
     if (f->t >= r->next_strobe_s) {
@@ -100,7 +113,7 @@ static void frames_add(plot_run_t *r, const plot_frame_t *f)
         }
         if (f->t >= r->next_strobe_s) {
             r->strobe[r->n_strobe++] = *f;
-            while (r->next_strobe_s <= f->t) r->next_strobe_s += r->every_s;
+            r->next_strobe_s = grid_after(r->next_strobe_s, f->t, r->every_s);
         }
     }
     if (f->t >= r->next_anim_s) {
@@ -108,7 +121,7 @@ static void frames_add(plot_run_t *r, const plot_frame_t *f)
             r->anim_truncated = true;
         } else {
             r->anim[r->n_anim++] = *f;
-            while (r->next_anim_s <= f->t) r->next_anim_s += ANIM_DT_S;
+            r->next_anim_s = grid_after(r->next_anim_s, f->t, ANIM_DT_S);
         }
     }
 }
@@ -136,16 +149,24 @@ static int find_columns(csvr_t *c, cols_t *k)
     return 0;
 }
 
-/* A required numeric cell: present and a number. */
-static int need(csvr_t *c, int col, double *out)
+/* A numeric cell: a finite number within +-PLOT_MAX_ABS, or empty (NaN) when not required. */
+static int cell(csvr_t *c, int col, double *out, bool required)
 {
     if (csvr_num(c, col, out) != 0) return -1;
     if (isnan(*out)) {
+        if (!required) return 0;
         csvr_fail(c, "column '%s' (field %d) is empty; it is required", c->name[col], col + 1);
+        return -1;
+    }
+    if (!(fabs(*out) <= PLOT_MAX_ABS)) {
+        csvr_fail(c, "column '%s' (field %d): %g is outside [-%g, %g]", c->name[col], col + 1, *out, PLOT_MAX_ABS,
+                  PLOT_MAX_ABS);
         return -1;
     }
     return 0;
 }
+
+static int need(csvr_t *c, int col, double *out) { return cell(c, col, out, true); }
 
 static int parse_leg(csvr_t *c, int col, int *leg)
 {
@@ -156,7 +177,8 @@ static int parse_leg(csvr_t *c, int col, int *leg)
         *leg = s[0] == 'A' ? 0 : 1;
         return 0;
     }
-    csvr_fail(c, "column 'stance_leg' (field %d): '%.20s' is not A or B", col + 1, s);
+    char q[32];
+    csvr_fail(c, "column 'stance_leg' (field %d): '%s' is not A or B", col + 1, lineio_quote(q, sizeof q, s));
     return -1;
 }
 
@@ -173,10 +195,9 @@ static int take_row(plot_run_t *r, csvr_t *c, const cols_t *k, double t)
 {
     plot_frame_t f = {t, 0.0, {0.0, 0.0, 0.0}, -1};
     double v[NSER], step = (double)NAN;
-    if (need(c, k->sx, &f.sx) != 0 || parse_leg(c, k->leg, &f.leg) != 0 || csvr_num(c, k->step, &step) != 0) return -1;
-    for (int s = 0; s < NSER; s++) {
-        if (s <= S_TH3 ? need(c, k->ser[s], &v[s]) != 0 : csvr_num(c, k->ser[s], &v[s]) != 0) return -1;
-    }
+    if (need(c, k->sx, &f.sx) != 0 || parse_leg(c, k->leg, &f.leg) != 0 || cell(c, k->step, &step, false) != 0) return -1;
+    for (int s = 0; s < NSER; s++)
+        if (cell(c, k->ser[s], &v[s], s <= S_TH3) != 0) return -1;
     for (int i = 0; i < 3; i++) f.th[i] = v[S_TH1 + i];
     if (r->rows == 0) {
         r->t0 = r->t_first = t, r->sx_first = f.sx, r->next_strobe_s = r->next_anim_s = t;

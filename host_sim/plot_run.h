@@ -26,6 +26,7 @@ enum { S_TH1, S_TH2, S_TH3, S_DTH1, S_U1, S_U2, S_TA, S_TB, S_E, S_S, S_Y1, S_Y2
 #define NANIM 3000     /* animation frames (40 ms: 120 s) */
 #define NIMPACT 4096   /* impacts marked on the plots */
 #define ANIM_DT_S 0.04
+#define PLOT_MAX_ABS 1e9 /* every number in the log (t_s, angles, x, torques, ...) within +-1e9 */
 
 typedef struct {
     double lo, hi, t_lo, t_hi;

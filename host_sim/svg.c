@@ -7,6 +7,8 @@
 #include <stdarg.h>
 #include <string.h>
 
+#include "outcheck.h"
+
 #define SVG_FONT "font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\""
 
 int svg_open(svg_t *s, const char *path, double w_px, double h_px, char *err, size_t err_len)
@@ -29,14 +31,11 @@ int svg_close(svg_t *s, const char *path, char *err, size_t err_len)
 {
     if (s->f == NULL) return 0;
     fputs("</svg>\n", s->f);
-    int bad = ferror(s->f);
-    if (fclose(s->f) != 0) bad = 1;
+    char why[120];
+    const int rc = outcheck_close(s->f, why, sizeof why);
     s->f = NULL;
-    if (bad) {
-        snprintf(err, err_len, "%s: write error: %s", path, strerror(errno));
-        return -1;
-    }
-    return 0;
+    if (rc != 0) snprintf(err, err_len, "%s: cannot write: %s", path, why);
+    return rc;
 }
 
 void svg_raw(svg_t *s, const char *fmt, ...)
@@ -55,7 +54,7 @@ void svg_escape(FILE *f, const char *text)
         case '>': fputs("&gt;", f); break;
         case '&': fputs("&amp;", f); break;
         case '"': fputs("&quot;", f); break;
-        default: fputc(*c, f); break;
+        default: fputc((unsigned char)*c < 0x20 ? '?' : *c, f); break; /* no control byte in XML */
         }
     }
 }

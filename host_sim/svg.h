@@ -21,6 +21,7 @@ void svg_raw(svg_t *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)
 /* Text, XML-escaped; anchor "start" | "middle" | "end"; extra: more attributes or NULL. */
 void svg_text(svg_t *s, double x, double y, double size_px, const char *anchor, const char *extra, const char *fmt,
               ...) __attribute__((format(printf, 7, 8)));
+/* text with &lt; &gt; &amp; &quot; escaped and control bytes (not allowed in XML) as '?'. */
 void svg_escape(FILE *f, const char *text);
 void svg_line(svg_t *s, double x1, double y1, double x2, double y2, const char *stroke, double width,
               const char *dash);
