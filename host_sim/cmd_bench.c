@@ -10,6 +10,7 @@
 
 #include "model.h"
 #include "model_fx.h"
+#include "outcheck.h"
 
 #define EXIT_BAD 2
 #define N_STATES 1024 /* pre-generated states, cycled through (fits in L1/L2) */
@@ -170,7 +171,7 @@ int main(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             fputs(USAGE, stdout);
-            return 0;
+            return outcheck_exit("biped-bench", 0, EXIT_BAD);
         } else if (strcmp(argv[i], "--runs") == 0) {
             if (parse_long("--runs", i + 1 < argc ? argv[++i] : NULL, 1, MAX_RUNS, &runs) != 0) return EXIT_BAD;
             if (runs % 2 == 0) {
@@ -193,5 +194,5 @@ int main(int argc, char **argv)
         printf("%-32s %12.1f %10.2f\n", ROWS[r].name, ns, ns / base);
     }
     printf("(median of %ld runs x %ld calls; ratio to the first row; host gcc -O2)\n", runs, calls);
-    return 0;
+    return outcheck_exit("biped-bench", 0, EXIT_BAD);
 }

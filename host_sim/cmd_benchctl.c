@@ -11,6 +11,7 @@
 #include "ctl.h"
 #include "fw.h"
 #include "gaits.h"
+#include "outcheck.h"
 #include "ref_ctl.h"
 
 #define NSTATES 64
@@ -103,7 +104,7 @@ int main(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             fputs(USAGE, stdout);
-            return 0;
+            return outcheck_exit("biped-benchctl", 0, 2);
         } else if (strcmp(argv[i], "--runs") == 0) {
             if (parse_int("--runs", i + 1 < argc ? argv[++i] : NULL, 1, MAX_RUNS, &runs)) return 2;
         } else if (strcmp(argv[i], "--iters") == 0) {
@@ -194,5 +195,5 @@ int main(int argc, char **argv)
     printf("  law      (fixed point, trig + HZD law only) %8.1f ns\n", median(t_law, runs));
     printf("  ctl_hzd  (stateless: + ctl_prepare per call)%8.1f ns\n", median(t_ctl, runs));
     printf("  ref_ctl  (double reference, HZD + PD)       %8.1f ns\n", median(t_ref, runs));
-    return 0;
+    return outcheck_exit("biped-benchctl", 0, 2);
 }

@@ -20,6 +20,7 @@
 #include "fw.h"
 #include "gait_zd.h"
 #include "gaits.h"
+#include "outcheck.h"
 #include "sim/hal_sim_wire.h"
 #include "sim_report.h"
 
@@ -398,5 +399,5 @@ int main(int argc, char **argv)
     signal(SIGTERM, on_signal);
     static world_t w;
     if (world_init(&w, &o) != 0) return 2;
-    return o.in_process ? run_in_process(&w, &o) : run_can(&w, &o);
+    return outcheck_exit("biped-drives", o.in_process ? run_in_process(&w, &o) : run_can(&w, &o), 2);
 }

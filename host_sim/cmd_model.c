@@ -1,6 +1,5 @@
 /* cmd_model.c - biped-model: evaluate the walker's model (qddot, impact, energy) on states read from stdin */
 /* SPDX-License-Identifier: MIT */
-#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -10,6 +9,7 @@
 #include "lineio.h"
 #include "model.h"
 #include "model_fx.h"
+#include "outcheck.h"
 
 #define EXIT_BAD 2
 
@@ -44,8 +44,17 @@ static const char USAGE[] =
     "\n"
     "Conventions: theta1 stance leg, theta2 swing leg, theta3 torso, absolute from the\n"
     "upward vertical, positive toward +x; u1 stance-hip motor, u2 swing-hip motor.\n"
+    "Numbers are decimal (no hex, inf or nan). Input ranges: angles within +-1000 rad, rates\n"
+    "within +-1000 rad/s, torques within +-1e6 N m.\n"
     "Blank lines and lines starting with # are ignored. A malformed line is reported on\n"
-    "stderr with its line number and skipped; the exit status is then 2.\n";
+    "stderr with its line number and skipped; the exit status is then 2 (also when the output\n"
+    "cannot be written).\n";
+
+/* The accepted inputs: wide enough for any state of the walker, narrow enough that every
+ * result is a finite double (an input of 1e308 is out of range, not a singular impact map). */
+#define IN_MAX_RAD 1000.0
+#define IN_MAX_RAD_S 1000.0
+#define IN_MAX_NM 1e6
 
 /* x to the nearest Q(31-f).f integer; -1 if it does not fit (no silent saturation). */
 static int to_fx(double x, int frac_bits, int32_t *out)
@@ -80,26 +89,29 @@ static int set_param(model_params_t *p, const char *item)
         {"MT", offsetof(model_params_t, mt_kg)},  {"g", offsetof(model_params_t, g_m_s2)},
     };
     const char *eq = strchr(item, '=');
+    char qi[80];
     if (eq == NULL) {
-        fprintf(stderr, "biped-model: --params: \"%s\" is not NAME=VALUE\n", item);
+        fprintf(stderr, "biped-model: --params: \"%s\" is not NAME=VALUE\n", lineio_quote(qi, sizeof qi, item));
         return -1;
     }
     const size_t nlen = (size_t)(eq - item);
+    char q[80];
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
         if (strlen(names[i].name) != nlen || strncmp(item, names[i].name, nlen) != 0) continue;
-        char *end = NULL;
-        errno = 0;
-        const double v = strtod(eq + 1, &end);
-        if (end == eq + 1 || *end != '\0' || !isfinite(v)) {
+        double v = 0.0;
+        if (lineio_number(eq + 1, &v) != LINEIO_OK) {
             fprintf(stderr, "biped-model: --params: value of %s \"%s\" is not a finite number\n", names[i].name,
-                    eq + 1);
+                    lineio_quote(q, sizeof q, eq + 1));
             return -1;
         }
         double *field = (double *)(void *)((char *)p + names[i].off);
         *field = v;
         return 0;
     }
-    fprintf(stderr, "biped-model: --params: unknown parameter \"%.*s\" (known: r l m MH MT g)\n", (int)nlen, item);
+    char name[40];
+    snprintf(name, sizeof name, "%.*s", (int)(nlen < 39 ? nlen : 39), item);
+    fprintf(stderr, "biped-model: --params: unknown parameter \"%s\" (known: r l m MH MT g)\n",
+            lineio_quote(q, sizeof q, name));
     return -1;
 }
 
@@ -121,7 +133,8 @@ static int parse_params(model_params_t *p, const char *list)
         char *comma = strchr(item, ',');
         if (comma != NULL) *comma = '\0';
         if (item[0] == '\0') {
-            fprintf(stderr, "biped-model: --params: empty item in \"%s\"\n", list);
+            char q[80];
+            fprintf(stderr, "biped-model: --params: empty item in \"%s\"\n", lineio_quote(q, sizeof q, list));
             return -1;
         }
         if (set_param(p, item) != 0) return -1;
@@ -144,9 +157,10 @@ static int parse_args(int argc, char **argv, options_t *o)
     o->params = MODEL_PARAMS_DEFAULT;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
+        char q[80];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             fputs(USAGE, stdout);
-            return 1;
+            return outcheck_report("biped-model", stdout, "standard output") == 0 ? 1 : -1;
         } else if (strcmp(a, "--fixed") == 0) {
             o->fixed = 1;
         } else if (strcmp(a, "--params") == 0 || strncmp(a, "--params=", 9) == 0) {
@@ -157,10 +171,10 @@ static int parse_args(int argc, char **argv, options_t *o)
             }
             if (parse_params(&o->params, list) != 0) return -1;
         } else if (a[0] == '-' && a[1] != '\0') {
-            fprintf(stderr, "biped-model: unknown option \"%s\" (try --help)\n", a);
+            fprintf(stderr, "biped-model: unknown option \"%s\" (try --help)\n", lineio_quote(q, sizeof q, a));
             return -1;
         } else if (o->mode != MODE_NONE) {
-            fprintf(stderr, "biped-model: unexpected argument \"%s\" (one mode only)\n", a);
+            fprintf(stderr, "biped-model: unexpected argument \"%s\" (one mode only)\n", lineio_quote(q, sizeof q, a));
             return -1;
         } else if (strcmp(a, "qddot") == 0) {
             o->mode = MODE_QDDOT;
@@ -169,7 +183,8 @@ static int parse_args(int argc, char **argv, options_t *o)
         } else if (strcmp(a, "energy") == 0) {
             o->mode = MODE_ENERGY;
         } else {
-            fprintf(stderr, "biped-model: unknown mode \"%s\" (qddot, impact, energy; try --help)\n", a);
+            fprintf(stderr, "biped-model: unknown mode \"%s\" (qddot, impact, energy; try --help)\n",
+                    lineio_quote(q, sizeof q, a));
             return -1;
         }
     }
@@ -217,10 +232,26 @@ static int fixed_qddot(const model_fx_params_t *p, const double in[8], double dd
     return 0;
 }
 
+/* The n inputs of a record within their ranges (q1 q2 q3 dq1 dq2 dq3 [u1 u2]); 0 or -1 with why. */
+static int check_ranges(const double *in, size_t n, char *why, size_t why_len)
+{
+    static const char *const names[8] = {"q1", "q2", "q3", "dq1", "dq2", "dq3", "u1", "u2"};
+    for (size_t i = 0; i < n && i < 8; i++) {
+        const double lim = i < 3 ? IN_MAX_RAD : i < 6 ? IN_MAX_RAD_S : IN_MAX_NM;
+        if (!(fabs(in[i]) <= lim)) {
+            snprintf(why, why_len, "%s = %g outside [-%g, %g] %s", names[i], in[i], lim, lim,
+                     i < 3 ? "rad" : i < 6 ? "rad/s" : "N m");
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* Evaluate one record; out/n_out receive the results. Returns 0 or -1 with why. */
 static int eval_record(const options_t *o, const double *in, double *out, size_t *n_out, char *why, size_t why_len)
 {
     const model_params_t *p = &o->params;
+    if (check_ranges(in, o->mode == MODE_QDDOT ? 8 : 6, why, why_len) != 0) return -1;
     switch (o->mode) {
     case MODE_QDDOT:
         *n_out = 3;
@@ -265,8 +296,8 @@ int main(int argc, char **argv)
         const lineio_status_t st = lineio_next(&rd, in, n_in, n_in, &n_got, why, sizeof why);
         if (st == LINEIO_EOF) break;
         if (st == LINEIO_EIO) {
-            fprintf(stderr, "biped-model: stdin: %s after line %ld\n", why, rd.line_no);
-            return EXIT_BAD;
+            fprintf(stderr, "biped-model: stdin: line %ld: %s\n", rd.line_no, why);
+            return outcheck_exit("biped-model", EXIT_BAD, EXIT_BAD);
         }
         int ok = st == LINEIO_OK && eval_record(&o, in, out, &n_out, why, sizeof why) == 0;
         for (size_t i = 0; ok && i < n_out; i++) {
@@ -282,9 +313,5 @@ int main(int argc, char **argv)
         }
         lineio_print(stdout, out, n_out);
     }
-    if (fflush(stdout) != 0) {
-        fprintf(stderr, "biped-model: cannot write the output\n");
-        return EXIT_BAD;
-    }
-    return bad ? EXIT_BAD : 0;
+    return outcheck_exit("biped-model", bad ? EXIT_BAD : 0, EXIT_BAD);
 }

@@ -6,8 +6,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "model_fx.h"
+#include "outcheck.h"
 #include "pil_fw.h"
 #include "pil_link.h"
 #include "../tests/mcu/pil_vectors.h"
@@ -149,7 +151,7 @@ int main(int argc, char **argv)
         const int has_val = i + 1 < argc;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout);
-            return 0;
+            return outcheck_exit("biped-pilgen", 0, 2);
         } else if (strcmp(a, "-n") == 0 && has_val) {
             if (parse_u32(argv[++i], "-n", PIL_FW_MAX_TICKS, &n) != 0 || n == 0u) {
                 fprintf(stderr, "biped-pilgen: -n must be at least 1\n");
@@ -201,11 +203,9 @@ int main(int argc, char **argv)
     fo.corrupt = corrupt;
     hal_sim_config_default(&fo.sim); /* contact mode, the book gait's post-impact state, leg A */
     int rc = link ? pil_link_write(f, n, corrupt) : fw ? pil_fw_write(f, &fo) : write_qddot(f, n, seed, corrupt);
-    if (f != stdout && fclose(f) != 0) {
-        fprintf(stderr, "biped-pilgen: writing '%s' failed: %s\n", out, strerror(errno));
-        rc = 1;
-    }
-    if (rc != 0 && f != stdout)
-        remove(out);
+    if (outcheck_report("biped-pilgen", f, f == stdout ? "standard output" : out) != 0) rc = 1;
+    struct stat st;
+    if (rc != 0 && f != stdout && stat(out, &st) == 0 && S_ISREG(st.st_mode))
+        remove(out); /* a partial file, not a device such as /dev/full */
     return rc == 0 ? 0 : 1;
 }

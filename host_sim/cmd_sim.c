@@ -8,6 +8,7 @@
 
 #include "gait_zd.h"
 #include "optval.h"
+#include "outcheck.h"
 #include "sim_init.h"
 #include "sim_report.h"
 #include "sim_walk.h"
@@ -46,8 +47,8 @@ static const char USAGE[] =
     "  --clearance C     phase (default): the clearance column as described below; plant: the\n"
     "                    plant's own figure (outside the graze zone), as biped-drives prints it\n"
     "  --orbit-grid N    intervals of the zero-dynamics analysis that finds the initial orbit's\n"
-    "                    dtheta1- (default: sim_init's 1000, or the gait file's fact;\n"
-    "                    biped-drives uses 400); not for the book gait\n"
+    "                    dtheta1-, even, 20..4000 (default: sim_init's 1000, or the gait file's\n"
+    "                    fact; biped-drives uses 400); not for the book gait\n"
     "  --debounce N      firmware contact debounce in ticks (default 2, fw_config_default); a\n"
     "                    landing seen by both switches (swing closed, stance open) swaps at once\n"
     "  --perturb F       scale the initial pre-impact velocity by (1 + F), F in [-0.5, 0.5]\n"
@@ -151,7 +152,9 @@ static int option(const char *a, const char *val, opts_t *o)
     } else if (strcmp(a, "--clearance") == 0) {
         if ((rc = optval_choice(PROG, a, val, "phase", "plant", &c)) == 0) o->clr_plant = c != 0;
     } else if (strcmp(a, "--orbit-grid") == 0) {
-        if ((rc = optval_whole(PROG, a, val, 10, 100000, &v)) == 0) o->orbit_grid = (int)v;
+        if ((rc = optval_whole(PROG, a, val, GAIT_ZD_MIN_INTERVALS, GAIT_ZD_MAX_INTERVALS, &v)) == 0 && (int)v % 2 != 0)
+            rc = optval_bad(PROG, a, val, "an even whole number in [20, 4000]");
+        if (rc == 0) o->orbit_grid = (int)v;
     } else if (strcmp(a, "--debounce") == 0) {
         if ((rc = optval_whole(PROG, a, val, 1, 100, &v)) == 0) o->w.fw.contact_debounce_ticks = (uint32_t)v;
     } else if (strcmp(a, "--perturb") == 0) {
@@ -358,8 +361,8 @@ int main(int argc, char **argv)
     o.w.sim.max_steps = 20;
     o.gait_name = "default";
     int rc = parse(argc, argv, &o);
-    if (rc != 0) return rc == 1 ? 0 : 2;
+    if (rc != 0) return rc == 1 ? outcheck_exit(PROG, 0, 2) : 2; /* 1: --help written */
     sim_gait_t gait;
     if ((rc = setup(&o, &gait)) != 0) return rc;
-    return run(&o);
+    return outcheck_exit(PROG, run(&o), 1);
 }

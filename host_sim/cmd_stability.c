@@ -8,7 +8,9 @@
 #include "gait_io.h"
 #include "gait_stab.h"
 #include "gait_zd.h"
+#include "lineio.h"
 #include "optval.h"
+#include "outcheck.h"
 
 static void usage(FILE *f)
 {
@@ -21,17 +23,26 @@ static void usage(FILE *f)
             "options:\n"
             "  --gait FILE     gait file (default host_sim/gaits/default.gait)\n"
             "  --rule R        impact rule: contact (default) or theta\n"
-            "  --theta1d X     theta rule threshold (default: the gait's theta1_minus)\n"
+            "  --theta1d X     theta rule threshold, 0.05..1.5 rad (default: the gait's theta1_minus;\n"
+            "                  with --rule theta only)\n"
             "  --fb F          feedback: pd (default, Kp 100, Kd 20) or ft (finite-time, alpha 0.9, eps 0.1)\n"
             "  --law L         hzd (default) or ctc\n"
-            "  --g G           gravity (default 9.81)\n"
-            "  --dtheta1 X     starting pre-impact stance rate (default: the gait file's, else its zero dynamics)\n"
+            "  --g G           gravity, 0.1..100 m/s^2 (default 9.81)\n"
+            "  --dtheta1 X     starting pre-impact stance rate, 0.05..20 rad/s (default: the gait file's,\n"
+            "                  else its zero dynamics)\n"
             "  --help          this text\n");
 }
 
-static double num(const char *opt, const char *s, double lo, double hi)
+static const char PROG[] = "biped-stability";
+
+static double num(const char *opt, const char *s, double lo, double hi) { return optval_num_or_exit(PROG, opt, s, lo, hi); }
+
+/* "biped-stability: OPT 'V': WANT" for a word that is not one of the choices; 2. */
+static int bad_word(const char *opt, const char *v, const char *want)
 {
-    return optval_num_or_exit("biped-stability", opt, s, lo, hi);
+    char q[80];
+    fprintf(stderr, "%s: %s '%s': %s\n", PROG, opt, lineio_quote(q, sizeof q, v), want);
+    return 2;
 }
 
 static const char *arg(int *i, int argc, char **argv)
@@ -53,27 +64,35 @@ int main(int argc, char **argv)
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             usage(stdout);
-            return 0;
+            return outcheck_exit(PROG, 0, 2);
         } else if (!strcmp(a, "--gait")) path = arg(&i, argc, argv);
         else if (!strcmp(a, "--rule")) {
             const char *v = arg(&i, argc, argv);
             if (!strcmp(v, "contact")) cfg.plant.rule = PLANT_RULE_CONTACT;
             else if (!strcmp(v, "theta")) cfg.plant.rule = PLANT_RULE_THETA;
-            else { fprintf(stderr, "biped-stability: --rule '%s': contact or theta\n", v); return 2; }
+            else return bad_word("--rule", v, "contact or theta");
         } else if (!strcmp(a, "--fb")) {
             const char *v = arg(&i, argc, argv);
             if (!strcmp(v, "pd")) cfg.ctl.fb = REF_FB_PD;
             else if (!strcmp(v, "ft")) cfg.ctl.fb = REF_FB_FINITE_TIME;
-            else { fprintf(stderr, "biped-stability: --fb '%s': pd or ft\n", v); return 2; }
+            else return bad_word("--fb", v, "pd or ft");
         } else if (!strcmp(a, "--law")) {
             const char *v = arg(&i, argc, argv);
             if (!strcmp(v, "hzd")) cfg.ctl.law = REF_LAW_HZD;
             else if (!strcmp(v, "ctc")) cfg.ctl.law = REF_LAW_CTC;
-            else { fprintf(stderr, "biped-stability: --law '%s': hzd or ctc\n", v); return 2; }
+            else return bad_word("--law", v, "hzd or ctc");
         } else if (!strcmp(a, "--theta1d")) theta1d = num(a, arg(&i, argc, argv), 0.05, 1.5);
         else if (!strcmp(a, "--g")) cfg.plant.model.g_m_s2 = num(a, arg(&i, argc, argv), 0.1, 100);
         else if (!strcmp(a, "--dtheta1")) dth = num(a, arg(&i, argc, argv), 0.05, 20);
-        else { fprintf(stderr, "biped-stability: unknown argument '%s' (see --help)\n", a); return 2; }
+        else {
+            char q[80];
+            fprintf(stderr, "biped-stability: unknown argument '%s' (see --help)\n", lineio_quote(q, sizeof q, a));
+            return 2;
+        }
+    }
+    if (!isnan(theta1d) && cfg.plant.rule != PLANT_RULE_THETA) {
+        fprintf(stderr, "biped-stability: --theta1d applies to --rule theta only\n");
+        return 2;
     }
     cfg.ctl.p.g_m_s2 = cfg.plant.model.g_m_s2;
     cfg.ctl.u_max_nm = 0.0; /* the analysis is of the unsaturated law; peaks are printed */
@@ -105,7 +124,7 @@ int main(int argc, char **argv)
     int it = gait_stab_fixed_point(&cfg, x, J, 12, &res);
     if (it < 0) {
         fprintf(stderr, "biped-stability: Newton did not converge (the walker falls or the map failed)\n");
-        return 2;
+        return outcheck_exit(PROG, 2, 2);
     }
     gait_stab_step_t info;
     double xn[GAIT_STAB_N], re[GAIT_STAB_N], im[GAIT_STAB_N];
@@ -118,7 +137,7 @@ int main(int argc, char **argv)
            info.invalid ? "INVALID" : "valid");
     if (gait_stab_eigenvalues(J, re, im) != 0) {
         fprintf(stderr, "biped-stability: eigenvalue computation failed\n");
-        return 2;
+        return outcheck_exit(PROG, 2, 2);
     }
     double rho = 0.0;
     printf("eigenvalues of dP/dx:\n");
@@ -127,5 +146,5 @@ int main(int argc, char **argv)
         rho = fmax(rho, hypot(re[i], im[i]));
     }
     printf("spectral radius %.6f: %s\n", rho, rho < 1.0 ? "STABLE (all inside the unit circle)" : "UNSTABLE");
-    return rho < 1.0 && !info.invalid ? 0 : 1;
+    return outcheck_exit(PROG, rho < 1.0 && !info.invalid ? 0 : 1, 2);
 }

@@ -148,7 +148,7 @@ static double reduced_rk4(const model_params_t *p, const ref_ctl_cfg_t *cfg, con
     return sqrt(2.0 * fmax(w, 0.0));
 }
 
-#define ZD_MAX_N 4000
+#define ZD_MAX_N GAIT_ZD_MAX_INTERVALS
 static const double GL_X[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
 static const double GL_W[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
 
@@ -248,7 +248,7 @@ int gait_zd_analyse(const gait_t *g, const model_params_t *p, int n, gait_zd_t *
     ref_gait_t r;
     double imp[2], ratio;
     memset(o, 0, sizeof *o);
-    if (n < 20 || n > ZD_MAX_N || n % 2 != 0 || gait_validate(g, NULL, 0) != 0) return -1;
+    if (n < GAIT_ZD_MIN_INTERVALS || n > ZD_MAX_N || n % 2 != 0 || gait_validate(g, NULL, 0) != 0) return -1;
     gait_to_ref(g, &r);
     if (restricted_map(p, &r, n, V, &o->delta2, imp, &ratio) != 0) return -1;
     o->vzero_minus_j = V[n];

@@ -62,6 +62,9 @@ int gait_zd_make_invariant(gait_t *g, const model_params_t *p);
  * post-impact velocity direction |dq+_k / dq+_1 - c_k(theta1+)|. 0 for an invariant gait. */
 double gait_zd_invariance_residual(const gait_t *g, const model_params_t *p);
 
+#define GAIT_ZD_MIN_INTERVALS 20   /* the grid of gait_zd_analyse: an even number in this range */
+#define GAIT_ZD_MAX_INTERVALS 4000
+
 /* Analyse the zero dynamics on n_intervals (even, 20..4000) uniform theta1 intervals.
  * Returns 0 when computed (see out->ok for whether an orbit exists), -1 on bad input. */
 int gait_zd_analyse(const gait_t *g, const model_params_t *p, int n_intervals, gait_zd_t *out);

@@ -170,7 +170,10 @@ static int read_line(lineio_reader_t *r)
             too_long = 1;
     }
     r->buf[n] = '\0';
-    if (c == EOF && ferror(r->in)) return -2;
+    if (c == EOF && ferror(r->in)) {
+        r->line_no++; /* the line being read */
+        return -2;
+    }
     if (c == EOF && n == 0 && !too_long && !nul) return 0;
     r->line_no++;
     if (too_long) return -1;

@@ -56,7 +56,8 @@ char *lineio_quote(char *dst, size_t n, const char *src);
 lineio_status_t lineio_parse(const char *line, double *out, size_t n_min, size_t n_max, size_t *n_got, char *why,
                              size_t why_len);
 
-/* A reader over a stream; line_no is the number (1-based) of the last line read. */
+/* A reader over a stream; line_no is the number (1-based) of the last line read (at a read
+ * error: of the line being read). */
 typedef struct {
     FILE *in;
     long line_no;

@@ -11,6 +11,7 @@
 #include "gaits.h"
 #include "hal.h"
 #include "hal_socketcan.h"
+#include "outcheck.h"
 
 static const char USAGE[] =
     "usage: biped-fwcan [options]\n"
@@ -171,5 +172,5 @@ int main(int argc, char **argv)
            p->st.spoofed_cmd, p->st.err_frames, p->st.missed[0], p->st.missed[1], p->st.imu_missed, p->st.tx_frames, p->st.tx_dropped,
            p->st.degrade_events, p->st.safe_events);
     hal_socketcan_shutdown();
-    return 0;
+    return outcheck_exit("biped-fwcan", 0, 1);
 }
