@@ -10,6 +10,7 @@
 
 #include "model.h"
 #include "model_fx.h"
+#include "optval.h"
 #include "outcheck.h"
 
 #define EXIT_BAD 2
@@ -150,18 +151,9 @@ static double time_row(const bench_row_t *row, int runs, long calls)
 /* Parse a whole-number option value in [lo, hi]; returns 0 or prints an error. */
 static int parse_long(const char *opt, const char *s, long lo, long hi, long *out)
 {
-    if (s == NULL) {
-        fprintf(stderr, "biped-bench: %s needs a value\n", opt);
-        return -1;
-    }
-    char *end = NULL;
-    errno = 0;
-    const long v = strtol(s, &end, 10);
-    if (end == s || *end != '\0' || errno != 0 || v < lo || v > hi) {
-        fprintf(stderr, "biped-bench: %s \"%s\": expected a whole number in [%ld, %ld]\n", opt, s, lo, hi);
-        return -1;
-    }
-    *out = v;
+    double v = 0.0;
+    if (optval_whole("biped-bench", opt, s, (double)lo, (double)hi, &v) != 0) return -1;
+    *out = (long)v;
     return 0;
 }
 

@@ -11,6 +11,7 @@
 #include "ctl.h"
 #include "fw.h"
 #include "gaits.h"
+#include "optval.h"
 #include "outcheck.h"
 #include "ref_ctl.h"
 
@@ -87,13 +88,8 @@ static hal_sensors_t sensors_of(const q2_29_t q[3], const q5_26_t dq[3])
 
 static int parse_int(const char *opt, const char *arg, long lo, long hi, int *out)
 {
-    char *end = NULL;
-    errno = 0;
-    long v = arg ? strtol(arg, &end, 10) : 0;
-    if (!arg || errno || end == arg || *end != '\0' || v < lo || v > hi) {
-        fprintf(stderr, "biped-benchctl: %s needs an integer in [%ld, %ld], got '%s'\n", opt, lo, hi, arg ? arg : "");
-        return -1;
-    }
+    double v = 0.0;
+    if (optval_whole("biped-benchctl", opt, arg, (double)lo, (double)hi, &v) != 0) return -1;
     *out = (int)v;
     return 0;
 }

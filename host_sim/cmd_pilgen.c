@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include "model_fx.h"
+#include "optval.h"
 #include "outcheck.h"
 #include "pil_fw.h"
 #include "pil_link.h"
@@ -66,13 +67,8 @@ static int32_t rng_sym(int32_t lim)
 
 static int parse_u32(const char *s, const char *what, uint32_t max, uint32_t *out)
 {
-    char *end = NULL;
-    errno = 0;
-    const unsigned long v = strtoul(s, &end, 10);
-    if (errno != 0 || end == s || *end != '\0' || v > max || s[0] == '-') {
-        fprintf(stderr, "biped-pilgen: %s: '%s' is not an integer in 0..%" PRIu32 "\n", what, s, max);
-        return -1;
-    }
+    double v = 0.0;
+    if (optval_whole("biped-pilgen", what, s, 0.0, (double)max, &v) != 0) return -1;
     *out = (uint32_t)v;
     return 0;
 }
@@ -153,7 +149,8 @@ int main(int argc, char **argv)
             usage(stdout);
             return outcheck_exit("biped-pilgen", 0, 2);
         } else if (strcmp(a, "-n") == 0 && has_val) {
-            if (parse_u32(argv[++i], "-n", PIL_FW_MAX_TICKS, &n) != 0 || n == 0u) {
+            if (parse_u32(argv[++i], "-n", PIL_FW_MAX_TICKS, &n) != 0) return 2;
+            if (n == 0u) {
                 fprintf(stderr, "biped-pilgen: -n must be at least 1\n");
                 return 2;
             }
