@@ -138,10 +138,27 @@ S
   { awk 'BEGIN { for (i = 0; i < 3000; i++) printf "0 "; print "" }'; echo "0 0 0 0 0 0"; } | "$BIN" energy >"$TMP/out" 2>"$TMP/err"; rc=$?
   [ $rc -eq 2 ] && grep -q 'line 1: line longer' "$TMP/err" && [ "$(wc -l <"$TMP/out")" -eq 1 ] \
     && ok "$tag over-long line reported, next line still processed" || fail "$tag over-long line (exit $rc)"
-  # a finite input whose result overflows
+  # a finite input outside the model's input range is named with the range (its result would overflow)
   echo "0 0 0 1e200 0 0" | "$BIN" energy >"$TMP/out" 2>"$TMP/err"; rc=$?
-  [ $rc -eq 2 ] && grep -q 'line 1: result 1 is not finite' "$TMP/err" && [ ! -s "$TMP/out" ] \
-    && ok "$tag non-finite result reported" || fail "$tag non-finite result (exit $rc)"
+  [ $rc -eq 2 ] && grep -q 'line 1: dq1 = 1e+200 outside \[-1000, 1000\] rad/s' "$TMP/err" && [ ! -s "$TMP/out" ] \
+    && ok "$tag out-of-range rate reported with its range" || fail "$tag out-of-range rate (exit $rc): $(cat "$TMP/err")"
+  # 1e308 into the impact map: out of range, not "singular"
+  echo "0.2 -0.2 0.1 1e308 0 0" | "$BIN" impact >"$TMP/out" 2>"$TMP/err"; rc=$?
+  [ $rc -eq 2 ] && grep -q 'line 1: dq1 = 1e+308 outside \[-1000, 1000\] rad/s' "$TMP/err" && ! grep -q singular "$TMP/err" \
+    && ok "$tag impact 1e308: out of range" || fail "$tag impact 1e308 (exit $rc): $(cat "$TMP/err")"
+  printf '1e4 0 0 0 0 0 0 0\n0 0 0 0 0 0 0 2e6\n' | "$BIN" qddot >"$TMP/out" 2>"$TMP/err"; rc=$?
+  [ $rc -eq 2 ] && grep -q 'line 1: q1 = 10000 outside \[-1000, 1000\] rad' "$TMP/err" \
+    && grep -q 'line 2: u2 = 2e+06 outside \[-1e+06, 1e+06\] N m' "$TMP/err" \
+    && ok "$tag qddot: angle and torque ranges named" || fail "$tag qddot ranges (exit $rc): $(cat "$TMP/err")"
+  # hex by accident (strtod's 0x) and control bytes: refused, and escaped in the message
+  printf '0x10 0 0 0 0 0\n0 0 \001\033[2J 0 0 0\n' | "$BIN" energy >"$TMP/out" 2>"$TMP/err"; rc=$?
+  [ $rc -eq 2 ] && grep -q 'line 1: field 1 "0x10" is not a number' "$TMP/err" \
+    && grep -q 'line 2: field 3 "\\x01\\x1b\[2J" is not a number' "$TMP/err" && ! grep -q "$(printf '\033')" "$TMP/err" \
+    && ok "$tag hex refused, control bytes escaped" || fail "$tag hex / control bytes (exit $rc): $(cat -v "$TMP/err")"
+  # an input without a newline (/dev/zero) ends with an error instead of being read forever
+  head -c 3000000 /dev/zero | "$BIN" energy >"$TMP/out" 2>"$TMP/err"; rc=$?
+  [ $rc -eq 2 ] && grep -q 'stdin: line 1: no end of line in 1048576 bytes' "$TMP/err" \
+    && ok "$tag endless line abandoned" || fail "$tag endless line (exit $rc): $(cat "$TMP/err")"
 
   # --- argument errors: exit 2 with a message naming the problem ---------------------
   check_arg_err() { # $1 expected stderr text, then the arguments
@@ -153,6 +170,9 @@ S
   check_arg_err 'unknown parameter "x"' energy --params x=1
   check_arg_err 'value of m "abc" is not a finite number' energy --params m=abc
   check_arg_err 'value of r "inf" is not a finite number' energy --params r=inf
+  check_arg_err 'value of r "0x1" is not a finite number' energy --params r=0x1
+  check_arg_err 'value of g " 9.81" is not a finite number' energy --params 'g= 9.81'
+  check_arg_err 'unknown mode "\\x1b\[2J"' "$(printf '\033[2J')"
   check_arg_err 'm (leg mass) must be finite and > 0' energy --params m=-5
   check_arg_err 'g must be finite and > 0' energy --params=g=0
   check_arg_err 'is not NAME=VALUE' energy --params r

@@ -150,6 +150,29 @@ for BIN in "$BUILD/host/biped-plot" "$BUILD/asan/biped-plot"; do
     expect_err "$tag no -o" "no output directory" "$BIN" "$TMP/walk.csv"
     expect_err "$tag bad option value" "--every: 'fast' is not a number" "$BIN" "$TMP/walk.csv" -o "$TMP/x" --every fast
     expect_err "$tag unknown option" "unknown option '--bogus'" "$BIN" "$TMP/walk.csv" -o "$TMP/x" --bogus
+    # numbers from the log are bounded (a time of 1e308 once hung the strobe loop); inf/nan are named
+    printf 't_s,th1_rad,th2_rad,th3_rad,stance_x_m\n1e308,0,0,0,0\n' >"$TMP/huge.csv"
+    expect_err "$tag t_s = 1e308" "huge.csv:2: column 't_s' \(field 1\): 1e\+308 is outside \[-1e\+09, 1e\+09\]" \
+        timeout 60 "$BIN" "$TMP/huge.csv" -o "$TMP/x"
+    printf 't_s,th1_rad,th2_rad,th3_rad,stance_x_m,u1_nm\n0,0,0,0,0,inf\n' >"$TMP/inf.csv"
+    expect_err "$tag inf cell" "inf.csv:2: column 'u1_nm' \(field 6\): 'inf' is not a finite number" "$BIN" "$TMP/inf.csv" -o "$TMP/x"
+    printf 't_s,th1_rad,th2_rad,th3_rad,stance_x_m\n0,nan,0,0,0\n' >"$TMP/nan.csv"
+    expect_err "$tag nan in a required cell" "nan.csv:2: column 'th1_rad' \(field 2\): 'nan' is not a finite number" \
+        "$BIN" "$TMP/nan.csv" -o "$TMP/x"
+    printf 't_s,th1_rad,th2_rad,th3_rad,stance_x_m\n0x10,0,0,0,0\n' >"$TMP/hex.csv"
+    expect_err "$tag hex cell" "hex.csv:2: column 't_s' \(field 1\): '0x10' is not a number" "$BIN" "$TMP/hex.csv" -o "$TMP/x"
+    awk -F, -v OFS=, 'NR == 300 { $3 = "\033[2J" } { print }' "$TMP/walk.csv" >"$TMP/esc.csv"
+    expect_err "$tag control bytes escaped" "esc.csv:300: column 'stance_leg' \(field 3\): '\\\\x1b\[2J' is not A or B" \
+        "$BIN" "$TMP/esc.csv" -o "$TMP/x"
+    mkfifo "$TMP/fifo.csv"
+    expect_err "$tag FIFO log" "fifo.csv: not a regular file \(a FIFO\)" timeout 60 "$BIN" "$TMP/fifo.csv" -o "$TMP/x"
+    rm -f "$TMP/fifo.csv"
+    expect_err "$tag device log" "/dev/zero: not a regular file" "$BIN" /dev/zero -o "$TMP/x"
+    # a gap of 1e9 s at a 1 ms strobe: the spacing grid is advanced in one step (10^12 loop turns before)
+    printf 't_s,th1_rad,th2_rad,th3_rad,stance_x_m\n0,0,0,0,0\n1e9,0,0,0,0\n' >"$TMP/gap.csv"
+    if timeout 120 "$BIN" "$TMP/gap.csv" -o "$TMP/$tag-gap" --every 1 >"$TMP/out" 2>"$TMP/err" \
+        && grep -q '2 figures' "$TMP/$tag-gap/strobe.svg"; then ok "$tag a 1e9 s gap: 2 strobe figures"
+    else fail "$tag a 1e9 s gap: exit $?, $(cat "$TMP/err")"; fi
     head -c 3000 /dev/urandom | tr -d '\000' >"$TMP/noise.csv"
     "$BIN" "$TMP/noise.csv" -o "$TMP/x" >/dev/null 2>"$TMP/err"; rc=$?
     [ $rc -eq 2 ] && ok "$tag random bytes: exit 2 ($(head -c 80 "$TMP/err"))" || fail "$tag random bytes: exit $rc"

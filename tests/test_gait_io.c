@@ -1,4 +1,4 @@
-/* test_gait_io.c - gait files: exact round trip, malformed input gives file:line errors and loads nothing, fixed-point conversion */
+/* test_gait_io.c - gait files: exact round trip, malformed input gives file:line errors and loads nothing, ranges, what is written is readable, fixed-point conversion */
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <setjmp.h>
@@ -8,6 +8,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -64,6 +67,18 @@ static void test_malformed_files_name_the_line(void **state)
         {"degree 3\ntheta1_plus 0.3\ntheta1_minus 0.3\n" GOOD_ALPHA, "t.gait:3: theta1_minus - theta1_plus = 0"},
         {GOOD_ALPHA, "t.gait:1: alpha_torso before 'degree'"},
         {GOOD_HEAD GOOD_ALPHA "name has two\n", "t.gait:6: name: one word"},
+        {GOOD_HEAD GOOD_ALPHA "name a;b\"c\n", "t.gait:6: name 'a;b\"c' is not 1 to 31 letters, digits or '_'"},
+        {GOOD_HEAD GOOD_ALPHA "name abcdefghijabcdefghijabcdefghij12\n", "t.gait:6: name 'abcdefghijabcdefghijabcdefghij12' is not"},
+        {GOOD_HEAD GOOD_ALPHA "name \033[2J\n", "t.gait:6: name '\\x1b[2J' is not"},
+        /* numbers: decimal only, angles within +-pi, the rate and g fact within their formats */
+        {"degree 3\ntheta1_plus 0x1p-2\n", "t.gait:2: theta1_plus: '0x1p-2' is not a finite number"},
+        {"degree 3\ntheta1_plus -1e308\n", "t.gait:2: theta1_plus -1e+308 outside [-3.14159, 3.14159] rad"},
+        {"degree 3\ntheta1_plus -0.3\ntheta1_minus 3.2\n", "t.gait:3: theta1_minus 3.2 outside [-3.14159, 3.14159] rad"},
+        {GOOD_HEAD "alpha_torso 0.1 0.2 4 0.4\n", "t.gait:4: alpha_torso 4 outside [-3.14159, 3.14159] rad"},
+        {GOOD_HEAD GOOD_ALPHA "dtheta1_minus 1e6\n", "t.gait:6: dtheta1_minus 1e+06 outside [-32, 32] rad/s"},
+        {GOOD_HEAD GOOD_ALPHA "g 1000\n", "t.gait:6: g 1000 outside [0, 100] m/s^2"},
+        {GOOD_HEAD GOOD_ALPHA "period inf\n", "t.gait:6: period: 'inf' is not a finite number"},
+        {"degree 3\ntheta1_plus \x01\n", "t.gait:2: theta1_plus: '\\x01' is not a finite number"},
     };
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         gait_t g, before;
@@ -88,6 +103,68 @@ static void test_malformed_files_name_the_line(void **state)
     free(big);
     assert_int_equal(gait_parse(GOOD_HEAD GOOD_ALPHA "# trailing\n", "t.gait", &g, err, sizeof err), 0);
     assert_true(g.alpha_rad[1][3] == -0.3 && g.degree == 3);
+}
+
+/* The writer refuses what its reader would refuse, and reports a failed write. */
+static void test_writer_writes_only_what_it_reads(void **state)
+{
+    (void)state;
+    gait_t g;
+    char err[256];
+    const char *path = "/tmp/test_gait_io_never_written.gait";
+    remove(path);
+    gait_book(&g);
+    snprintf(g.name, sizeof g.name, "a b;c\"d");
+    assert_int_equal(gait_write(path, &g, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "not written: name 'a b;c\"d' is not 1 to 31 letters"));
+    FILE *f = fopen(path, "r");
+    assert_null(f); /* nothing created */
+    gait_book(&g);
+    g.alpha_rad[1][2] = 4.0;
+    assert_int_equal(gait_write(path, &g, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "alpha_swing 4 outside"));
+    gait_book(&g);
+    g.dtheta1_minus_rad_s = 40.0;
+    assert_int_equal(gait_write(path, &g, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "dtheta1_minus 40 outside [-32, 32] rad/s"));
+    /* a full device: the failed write is an error naming the file and the reason */
+    gait_book(&g);
+    assert_int_equal(gait_write("/dev/full", &g, NULL, err, sizeof err), -1);
+    assert_string_equal(err, "/dev/full: cannot write: No space left on device");
+    assert_int_equal(gait_write_header("/dev/full", &g, "book", "x", "y", err, sizeof err), -1);
+    assert_string_equal(err, "/dev/full: cannot write: No space left on device");
+    assert_int_equal(gait_name_check("", err, sizeof err), -1);
+    assert_int_equal(gait_name_check("abcdefghijabcdefghijabcdefghij1", err, sizeof err), 0); /* 31 */
+}
+
+static void on_alarm(int sig)
+{
+    (void)sig;
+    static const char msg[] = "test_gait_io: gait_read blocked (FIFO)\n";
+    (void)!write(2, msg, sizeof msg - 1);
+    _exit(1);
+}
+
+/* Only regular files are read: a FIFO would block the open forever, /dev/zero never ends. */
+static void test_reader_refuses_what_is_not_a_regular_file(void **state)
+{
+    (void)state;
+    gait_t g;
+    char err[256], dir[] = "/tmp/test_gait_io_fifo_XXXXXX", fifo[64];
+    assert_non_null(mkdtemp(dir));
+    snprintf(fifo, sizeof fifo, "%s/f.gait", dir);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    signal(SIGALRM, on_alarm);
+    alarm(20);
+    assert_int_equal(gait_read(fifo, &g, err, sizeof err), -1);
+    alarm(0);
+    assert_non_null(strstr(err, "f.gait: not a regular file (a FIFO)"));
+    remove(fifo);
+    assert_int_equal(gait_read(dir, &g, err, sizeof err), -1);
+    assert_non_null(strstr(err, ": not a regular file (a directory)"));
+    rmdir(dir);
+    assert_int_equal(gait_read("/dev/zero", &g, err, sizeof err), -1);
+    assert_string_equal(err, "/dev/zero: not a regular file (a character device)");
 }
 
 static void test_fixed_point_conversion(void **state)
@@ -133,6 +210,16 @@ static void test_header_writer(void **state)
     assert_non_null(strstr(text, "GENERATED"));
     assert_non_null(strstr(text, "biped-gait --header"));
     assert_int_equal(gait_write_header(path, &g, "bad name", "x", "y", err, sizeof err), -1);
+    /* the command line goes into a C comment: a star-slash or a newline in it must not end it */
+    assert_int_equal(gait_write_header(path, &g, "book", "a*/b.gait", "biped-gait --out 'x*/\ny'", err, sizeof err), 0);
+    f = fopen(path, "r");
+    assert_non_null(f);
+    n = fread(text, 1, sizeof text - 1, f);
+    text[n] = '\0';
+    fclose(f);
+    remove(path);
+    assert_null(strstr(text, "a*/b"));
+    assert_non_null(strstr(text, "Generated from a* /b.gait by: biped-gait --out 'x* /?y'\n"));
 }
 
 int main(void)
@@ -140,6 +227,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip_is_exact),
         cmocka_unit_test(test_malformed_files_name_the_line),
+        cmocka_unit_test(test_writer_writes_only_what_it_reads),
+        cmocka_unit_test(test_reader_refuses_what_is_not_a_regular_file),
         cmocka_unit_test(test_fixed_point_conversion),
         cmocka_unit_test(test_header_writer),
     };
