@@ -53,9 +53,11 @@ expect 2 "--name 'a b;c\"d' is not 1 to 31 letters, digits or '_'" "--name with 
 [ -e "$TMP/n.gait" ] || [ -e "$TMP/n.h" ] && fail "--name 'a b;c\"d' still wrote a file"
 expect 2 "--name 'abcdefghijabcdefghijabcdefghij12' is not 1 to 31" "--name of 32 characters" -- \
     "$G" --book --name abcdefghijabcdefghijabcdefghij12 --out "$TMP/n.gait" --header -
-expect 2 "--degree '4.5': expected a whole number in \[4, 6\]" "--degree 4.5" -- "$G" --degree 4.5 --evals 10
-expect 2 "--evals '0x10': expected a whole number in \[10, 1000000\]" "--evals 0x10" -- "$G" --evals 0x10
-expect 2 "--evals '': expected a whole number" "--evals ''" -- "$G" --evals ''
+# (outputs into $TMP: a biped-gait that took these values would otherwise run and write the repository's gait)
+NOWRITE="--out $TMP/opt.gait --header -"
+expect 2 "--degree '4.5': expected a whole number in \[4, 6\]" "--degree 4.5" -- "$G" --degree 4.5 --evals 10 $NOWRITE
+expect 2 "--evals '0x10': expected a whole number in \[10, 1000000\]" "--evals 0x10" -- "$G" --evals 0x10 $NOWRITE
+expect 2 "--evals '': expected a whole number" "--evals ''" -- "$G" --evals '' $NOWRITE
 expect 2 "--check writes no gait file: not with --out" "--check with --out" -- "$G" --check "$DEF" --out "$TMP/o.gait"
 "$G" --book --name Walker_2 --out "$TMP/w.gait" --header "$TMP/w.h" >"$TMP/out" 2>"$TMP/err" || fail "--book --name Walker_2: $(cat "$TMP/err")"
 grep -q '^name Walker_2$' "$TMP/w.gait" && grep -q 'GAIT_WALKER_2_INIT' "$TMP/w.h" || fail "--name Walker_2 not in the outputs"
