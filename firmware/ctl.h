@@ -65,20 +65,18 @@ typedef struct {
 } ctl_out_t;
 
 /*
- * HZD input-output linearisation: u = (Lg Lf h)^-1 (v - Lf^2 h). q = (theta1, theta2,
- * theta3) Q2.29, dq Q5.26. Returns CTL_OK, CTL_ESINGULAR or CTL_ENUMERIC.
+ * The readable law (ctl_hzd.c): the specification. Each formula of docs/controller.md in
+ * its own step, through the model's pieces (model_fx_inertia, model_fx_bias,
+ * model_fx_solve) and ctl_bezier_eval. ctl_hzd_ref: HZD input-output linearisation u =
+ * (Lg Lf h)^-1 (v - Lf^2 h); ctl_ctc_ref: joint-space computed torque, the same with C dq
+ * replaced by 0 in Lf^2 h. q = (theta1, theta2, theta3) Q2.29, dq Q5.26. Returns CTL_OK,
+ * CTL_ESINGULAR (u = 0) or CTL_ENUMERIC (every output 0 but s). What fw_step runs is the
+ * fast law below (ctl_law_fast); tests/test_ctl_ref.c holds it to this one.
  */
-ctl_err_t ctl_hzd(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
-                  const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out);
-
-/* Joint-space computed torque: the same with C dq replaced by 0 in Lf^2 h. */
-ctl_err_t ctl_ctc(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
-                  const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out);
-
-/* The law both share, given the bias vector (C dq + G for hzd, G for ctc) in N m. */
-ctl_err_t ctl_linearise(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
-                        const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], const q9_22_t bias_nm[3],
-                        ctl_out_t *out);
+ctl_err_t ctl_hzd_ref(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                      const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out);
+ctl_err_t ctl_ctc_ref(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                      const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out);
 
 /* Clip each |u_i| to u_max_nm (> 0) in place; true when any was clipped. Inline: fw_step
  * calls it every tick. */
@@ -135,6 +133,10 @@ typedef struct {
     int64_t a00_q56, a11_q56;                         /* inv_d33, -inv_d22 in Q.56 plus the high word's rounding half 2^31 */
     q16_15_t nkp, nkd8;                               /* -Kp, -8 Kd (raw: Kd < 8192 /s, else bad) */
     q4_27_t ninv_d33, ninv_d22;                       /* -1/D33, -1/D22 */
+    /* the law: C dq (eq 4) = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2) with k12 = cdq12
+     * sin(t1 - t2), k13 = cdq13 sin(t1 - t3); d12c, d13c for HZD (ctl_prepare_hzd), 0 for CTC
+     * (ctl_prepare_ctc: C dq = 0 exactly, the bias is G) */
+    q6_25_t cdq12, cdq13;
     bool bad;                                         /* a weight or constant saturated: the law returns ENUMERIC */
 } ctl_prep_t;
 
@@ -154,7 +156,12 @@ typedef struct {
     q1_30_t sin_q[3], cos_q[3];                       /* sin, cos of theta1, theta2, theta3 */
 } ctl_trig_t;
 
-void ctl_prepare(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *prep);
+/* The preparation of the HZD law (C dq + G in Lf^2 h) and of CTC (G only): the law is chosen
+ * here, once (fw_init: fw_config_t.controller), and ctl_law_fast runs the prepared one. */
+void ctl_prepare_hzd(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                     ctl_prep_t *prep);
+void ctl_prepare_ctc(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                     ctl_prep_t *prep);
 /* inline: fw_step calls it every tick (no wrapper call) */
 static inline void ctl_trig(const q2_29_t q_rad[3], ctl_trig_t *trig) { fx_sincos3_q2_29(q_rad, trig->sin_q, trig->cos_q); }
 
@@ -178,12 +185,19 @@ static inline ctl_state_t ctl_state(const q2_29_t q_rad[3], const q5_26_t dq_rad
     return x;
 }
 
-/* The HZD law (coriolis true) or CTC (false) in one pass: D^-1 B and D^-1 bias share the
- * cofactors, one reciprocal of det D and one of det Lg Lf h (normalised 32-bit divide plus
- * a Newton step, relative error < 4e-9), the Bezier basis shared by both outputs.
- * x->s is the phase ctl_phase(gait, x->q_rad[0]) (the estimator's fw_est_t.s: the same value).
- * Same outputs, error codes and accuracy bounds as ctl_hzd / ctl_ctc. */
-ctl_err_t ctl_law_fast(const ctl_prep_t *prep, bool coriolis, const ctl_state_t *x, const ctl_trig_t *trig,
-                       ctl_out_t *out);
+/* The prepared law (HZD or CTC: ctl_prepare_hzd / ctl_prepare_ctc) in one pass: D^-1 B and
+ * D^-1 bias share the cofactors, one reciprocal of det D and one of det Lg Lf h (normalised
+ * 32-bit divide plus a Newton step, relative error < 7e-9), the Bezier basis shared by both
+ * outputs. x->s is the phase ctl_phase(gait, x->q_rad[0]) (the estimator's fw_est_t.s: the
+ * same value). Same outputs and error codes as ctl_hzd_ref / ctl_ctc_ref, within the bounds
+ * of tests/test_ctl_ref.c. */
+ctl_err_t ctl_law_fast(const ctl_prep_t *prep, const ctl_state_t *x, const ctl_trig_t *trig, ctl_out_t *out);
+
+/* The fast law stateless (tests, host tools): ctl_prepare_hzd / _ctc, ctl_trig and ctl_phase
+ * on every call, then ctl_law_fast; bit for bit what fw_step computes from the same state. */
+ctl_err_t ctl_hzd(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                  const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out);
+ctl_err_t ctl_ctc(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                  const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out);
 
 #endif /* CTL_H */

@@ -147,9 +147,9 @@ __asm__(".section .text.ctl_dots6,\"ax\",%progbits\n\t"
         ".size ctl_dots6, .-ctl_dots6\n\t"
         ".text");
 #else
-/* elsewhere (host, RV32) the same six sums in C (outputs): ctl_dot(p, basis, k, j) for
- * weight set j (0: w0, 1: w1, 2: w2) of output k, its high word the sum; written out (GCC -O2
- * keeps a loop otherwise) */
+/* elsewhere (host, RV32) the same six sums in C, in the kernel's order m = 2 j + k (weight set
+ * j = 0: w0, 1: w1, 2: w2 of output k), each the high word of its accumulation; written out
+ * (GCC -O2 keeps a loop otherwise) */
 #define CTL_DOT6(w, off)                                                                                     \
     ((off) + mul((w)[0], basis[0]) + mul((w)[1], basis[1]) + mul((w)[2], basis[2]) + mul((w)[3], basis[3]) + \
      mul((w)[4], basis[4]) + mul((w)[5], basis[5]))
@@ -157,6 +157,11 @@ static inline int64_t ctl_dot(const ctl_prep_t *p, const int32_t basis[6], int k
 {
     const int32_t *w = (j == 0) ? p->w0_rad[k] : (j == 1) ? p->w1_rad[k] : p->w2_rad[k];
     return CTL_DOT6(w, p->off_hw[k][j]);
+}
+static inline void ctl_dots6(const ctl_prep_t *p, const int32_t basis[6], int32_t sum30[6])
+{
+    for (int j = 0; j < 3; j++)
+        for (int k = 0; k < 2; k++) sum30[2 * j + k] = (int32_t)(ctl_dot(p, basis, k, j) >> 32);
 }
 #endif
 
@@ -209,43 +214,32 @@ static void __attribute__((noinline)) ends(const ctl_prep_t *p, q1_30_t s, int32
     }
 }
 
-/* y, dy, h and c = -b'' s'^2 (Q9.22, the curvature coefficient: Lf^2 h's term c dtheta1^2)
- * of both outputs at the phase s (the estimator's, fw_est: the same value as ctl_phase).
- * b, h = -b' s' and -b'' s'^2 are all three dot products with the degree-6 basis
- * (ctl_prepare elevated the derivative weights to degree 6). */
-static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out,
-                    int32_t c[2])
+/* ---- the stages of a tick, in order (each static inline: one function on the target) ---- */
+
+/* Stage 1, the outputs: y, dy, h and c = -b'' s'^2 (Q9.22, the curvature coefficient: Lf^2
+ * h's term c dtheta1^2) of both outputs at the phase s (the estimator's, fw_est: the same
+ * value as ctl_phase). b, h = -b' s' and -b'' s'^2 are all three dot products with the
+ * degree-6 basis (ctl_prepare elevated the derivative weights to degree 6). False: y does
+ * not fit Q2.29 (a numeric fault). */
+static inline bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out,
+                           int32_t c[2])
 {
     out->s = s;
-    int32_t basis[6];
-#ifdef CTL_DOTS_ASM
-    int32_t sum30[6];
+    int32_t basis[6], sum30[6]; /* sum30[2 j + k]: set j (b, h, c) of output k */
     if (__builtin_expect(s > 0 && s < ONE30, 1)) {
         basis6(s, basis);
         ctl_dots6(p, basis, sum30);
     } else {
         ends(p, s, sum30);
     }
-#define SUM30(k, j) sum30[2 * (j) + (k)]
-#else
-    int32_t sum30[6];
-    if (__builtin_expect(s > 0 && s < ONE30, 1)) {
-        basis6(s, basis);
-        for (int j = 0; j < 3; j++)
-            for (int k = 0; k < 2; k++) sum30[2 * j + k] = hi32(ctl_dot(p, basis, k, j));
-    } else {
-        ends(p, s, sum30);
-    }
-#define SUM30(k, j) sum30[2 * (j) + (k)]
-#endif
     /* dy feeds only the commands v and Lf^2 h: it saturates quietly like those (a stale
      * rate at an impact sends it past Q5.26); y is a model intermediate (numeric fault). */
     int quiet = 0;
 #pragma GCC unroll 2 /* straight-line (GCC and clang): measured 12 instructions fewer a tick on the M3 */
     for (int k = 0; k < 2; k++) {
         const int qa = (k == 0) ? 2 : 1; /* theta3 (torso), theta2 (swing) */
-        const int32_t bk = SUM30(k, 0), hk = SUM30(k, 1);
-        c[k] = SUM30(k, 2);
+        const int32_t bk = sum30[k], hk = sum30[2 + k];
+        c[k] = sum30[4 + k];
         if (__builtin_expect(!sub_ok(q[qa], bk, &out->y_rad[k]), 0)) return false;
         out->h1_rad[k] = hk;
         /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52 rounded to Q5.26 (|.| < 2^37), + dq_a;
@@ -253,16 +247,17 @@ static bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5
          * 2^26 adds after the rounding), without the second product */
         out->dy_rad_s[k] = sat(mr(hk, dq[0], 26u) + dq[qa], &quiet);
     }
-#undef SUM30
     return true;
 }
 
-/* bias = C dq (eq 4, when coriolis) + G (eq 5), Q9.22 N m, summed in int64 and the row
- * saturated once. G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 rounded at 2^32 to
- * Q.20 (fx_mulhr; |.| < 2^29), then x 4 (exact) into Q9.22: 1/2 LSB of Q.20 = 4.8e-7 N m
- * per entry (negated constants from ctl_prepare). */
-static bool bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const ctl_diff_t *td, const q5_26_t dq[3],
-                 int32_t b[3])
+/* Stage 2, the bias: C dq (eq 4) + G (eq 5), Q9.22 N m, summed in int64 and the row
+ * saturated once; C dq from the preparation's coefficients (ctl_prep_t cdq12, cdq13: 0 for
+ * CTC, so C dq = 0 exactly and the bias is G). G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 rounded at
+ * 2^32 to Q.20 (fx_mulhr; |.| < 2^29), then x 4 (exact) into Q9.22: 1/2 LSB of Q.20 =
+ * 4.8e-7 N m per entry (negated constants from ctl_prepare). False: an entry or a row beyond
+ * +-512 N m (a numeric fault). */
+static inline bool bias(const ctl_prep_t *p, const ctl_trig_t *t, const ctl_diff_t *td, const q5_26_t dq[3],
+                        int32_t b[3])
 {
     const model_fx_params_t *m = &p->model;
     /* x 4 in 32 bits: |g c| <= 2^31 - 4 (ctl_prepare, CTL_G_MAX) keeps |round(g s / 2^32)| x 4
@@ -270,21 +265,21 @@ static bool bias(const ctl_prep_t *p, bool coriolis, const ctl_trig_t *t, const 
     int32_t b1 = (int32_t)((uint32_t)fx_mulhr(p->ng1c, t->sin_q[0]) * 4u);
     int32_t b2 = (int32_t)((uint32_t)fx_mulhr(m->g2c, t->sin_q[1]) * 4u);
     int32_t b3 = (int32_t)((uint32_t)fx_mulhr(p->ng3c, t->sin_q[2]) * 4u);
-    if (coriolis) {
-        /* C dq = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2), k = d_c sin.
-         * dq_i^2: Q5.26 x Q5.26 = Q.52 -> Q11.20 from the high word (|dq| < 32 rad/s, so
-         * dq^2 < 1024 < 2^11: never saturates; rounding 2^-21 (rad/s)^2).
-         * k: Q6.25 x Q.30 (the Q2.28 sine x 4, exact) = Q.55 -> Q.23 (|k| < 2^29.1). */
-        const int32_t w1 = fx_mulhr(dq[0], dq[0]), w2 = fx_mulhr(dq[1], dq[1]), w3 = fx_mulhr(dq[2], dq[2]);
-        const int32_t k12 = fx_mulhr(m->d12c, td->s12 * 4), k13 = fx_mulhr(m->d13c, td->s13 * 4);
-        /* k dq^2: Q.23 x Q11.20 = Q.43 (< 2^59.1) -> Q9.22; each C dq entry and each row
-         * must fit (beyond +-512 N m: a numeric fault) */
-        const int64_t c1 = rs(mac(mul(k13, w3), -k12, w2), 21u); /* |k12| < 2^30: -k12 fits */
-        const int64_t c2 = mr(k12, w1, 21u), c3 = mr(k13, w1, 21u);
-        if (__builtin_expect(!(fits(c1) && fits(c2) && fits(c3)), 0)) return false;
-        if (__builtin_expect(!(add_ok(b1, lo32(c1), &b1) && add_ok(b2, lo32(c2), &b2) && sub_ok(b3, lo32(c3), &b3)), 0))
-            return false;
-    }
+    /* C dq = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2), k = cdq sin (cdq = d12c, d13c:
+     * eq 4).
+     * dq_i^2: Q5.26 x Q5.26 = Q.52 -> Q11.20 from the high word (|dq| < 32 rad/s, so
+     * dq^2 < 1024 < 2^11: never saturates; rounding 2^-21 (rad/s)^2).
+     * k: Q6.25 x Q.30 (the Q2.28 sine x 4, exact) = Q.55 -> Q.23 (|k| < 2^29.1). */
+    const int32_t w1 = fx_mulhr(dq[0], dq[0]), w2 = fx_mulhr(dq[1], dq[1]), w3 = fx_mulhr(dq[2], dq[2]);
+    const int32_t k12 = fx_mulhr(p->cdq12, td->s12 * 4), k13 = fx_mulhr(p->cdq13, td->s13 * 4);
+    /* k dq^2: Q.23 x Q11.20 = Q.43 (< 2^59.1) -> Q9.22; each C dq entry and each row
+     * must fit (beyond +-512 N m: a numeric fault) */
+    const int64_t c1 = rs(mac(mul(k13, w3), -k12, w2), 21u); /* |k12| < 2^30: -k12 fits */
+    const int64_t c2 = mr(k12, w1, 21u), c3 = mr(k13, w1, 21u);
+    if (__builtin_expect(!(fits(c1) && fits(c2) && fits(c3)), 0)) return false;
+    if (__builtin_expect(!add_ok(b1, lo32(c1), &b1), 0)) return false;
+    if (__builtin_expect(!add_ok(b2, lo32(c2), &b2), 0)) return false;
+    if (__builtin_expect(!sub_ok(b3, lo32(c3), &b3), 0)) return false;
     b[0] = b1;
     b[1] = b2;
     b[2] = b3;
@@ -309,33 +304,92 @@ static bool __attribute__((noinline)) scale_recip_wide(int32_t n, int32_t r, uns
     return fits(v);
 }
 
-/* u = n / det (Q9.22) for a Cramer numerator n (Q.47, int64) too large for the Q.25 path
- * (|n| >= 2^53 - 2^21, so its high word h has |h| >= 2^21 - 1), with 1 / det = r 2^-ea (det
- * Q5.26, r signed): u = 2 n r 2^-ea. n is normalised from its high word: z = clz(|h|) - 1 in
- * [0, 10] (for h < 0 the leading ones, clz(~h)), nh = floor(n 2^z / 2^32) in +-[2^30, 2^31)
- * (relative error < 2^-30), q = round(nh r / 2^32) (one SMMULR; |q| in [2^28, 2^30), relative
- * error <= 2^-29), and u = q 2^k with k = 65 - z - ea: shifted left when k > 0 (saturated to
- * int32 with the sign of n / det when it does not fit), rounded right when k < 0 (half up).
- * Relative error about 1e-8 (r's 7e-9 and the two roundings): at most 5e-6 N m below the
- * 512 N m the format holds. Instead of the exact 64-bit division (ctl_div_round_sat with
- * __udivmoddi4: ~84 instructions a call on the M4F). */
-static int32_t __attribute__((noinline)) div_wide(int64_t n, int32_t r, unsigned ea)
+/* What the law needs of D^-1 (eq 3, D23 = 0): the first components x1 of D^-1 B e1, D^-1 B e2
+ * (m1, m2: Q2.29) and of D^-1 bias (mb: Q8.23); the other rows follow from x1 (decoupling). */
+typedef struct {
+    int32_t m1, m2, mb;
+} ctl_dinv_t;
+
+/* Stage 3, D x = b (eq 3) for b = B e1, B e2 and the bias at once: x1 = n(b) / det D with
+ * n(b) = ef b1 + k2 b2 - k3 b3 (k2 = cf12 c12, k3 = cf13 c13): n(B e1) = -ef - k3, n(B e2) =
+ * -k2 - k3, and n(bias); one 1 / det D (ctl_recip). False: det D <= 0 or a value beyond its
+ * format (a numeric fault). */
+static inline bool solve_d(const ctl_prep_t *p, const ctl_diff_t *td, const int32_t be[3], ctl_dinv_t *d)
 {
-    const int32_t h = hi32(n);
-    const uint32_t ah = (uint32_t)(h ^ (h >> 31)); /* |h| (h >= 0) or |h| - 1: >= 2^21 - 2 */
-    const unsigned z = (unsigned)__builtin_clz(ah) - 1u; /* [0, 10] */
-    const int32_t nh = hi32((int64_t)((uint64_t)n << z)); /* the sign bit kept: |n 2^z| < 2^63 */
-    const int32_t q = fx_mulhr(nh, r);
-    const int k = 65 - (int)z - (int)ea; /* [-6, 34] */
-    if (k <= 0) {
-        const unsigned sh = (unsigned)-k;
-        return sh == 0u ? q : (q + (1 << (sh - 1u))) >> sh; /* |q| < 2^30: no overflow */
+    const model_fx_params_t *mp = &p->model;
+    /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3), Q.20: c^2 from the Q2.28 cosines x 4 (Q.30,
+     * exact; |.| <= 2^30 + 12): Q.60 -> Q.28 (fx_mulhr, 1/2 LSB); -p (Q7.24) x c^2 (Q.28) =
+     * Q.52 -> Q.20, accumulated on p0 in Q.20 (ctl_prepare; each term < 2^27: no wrap).
+     * For any q det lies in [p0 - p12 - p13, p0] (default model: [50.8, 97.7]). */
+    const int32_t c12x = td->c12 * 4, c13x = td->c13 * 4; /* Q.30 */
+    const int32_t c12sq = fx_mulhr(c12x, c12x), c13sq = fx_mulhr(c13x, c13x);
+    const int32_t det = fx_mlahr(fx_mlahr(p->p0_q20, p->np12, c12sq), p->np13, c13sq); /* Q.20 */
+    if (__builtin_expect(det <= 0, 0)) return false;
+    unsigned ed = 0;
+    const int32_t rd = ctl_recip((uint32_t)det, &ed); /* 1/det_raw = rd 2^-ed */
+    /* cofactor terms, Q.25: Q4.27 constant x Q.30 cosine = Q.57 -> Q.25 (|.| < 2^29: the
+     * constants are < 16, model_fx.h), nk3 = -k3 */
+    const int32_t k2 = fx_mulhr(mp->cf12, c12x), nk3 = fx_mulhr(p->ncf13, c13x);
+    /* -ef - k3, -k2 - k3 (Q.25; |ef|, |cf| < 8 so |.| < 2^29: no overflow) */
+    const int32_t n1 = p->nef_q25 + nk3, n2 = nk3 - k2;
+    /* n(bias) = ef b1 + k2 b2 - k3 b3: Q.25 x Q9.22 = Q.47 (< 2^61) -> Q.19 */
+    const int64_t nb47 = rs(mac(mac(mul(p->ef_q25, be[0]), k2, be[1]), nk3, be[2]), 28u);
+    if (__builtin_expect(!fits(nb47), 0)) return false;
+    /* x1 = n / det: n R 2^-ed 2^20 (det Q.20): Q.25 n -> Q2.29 and Q.19 nb -> Q8.23 both
+     * need >> (ed - 24): >= 32 for det D >= 32 (default model: 32 or 33) */
+    int32_t m1, m2, mb; /* locals (not d's fields): only the slow path takes their addresses */
+    const unsigned kd = recip_k(ed - 24u);
+    if (__builtin_expect(kd < 32u, 1)) {
+        const int32_t rk = recip_at32(rd, kd);
+        m1 = fx_mulhr(n1, rk);
+        m2 = fx_mulhr(n2, rk);
+        mb = fx_mulhr(lo32(nb47), rk);
+    } else if (!(scale_recip_wide(n1, rd, ed - 24u, &m1) && scale_recip_wide(n2, rd, ed - 24u, &m2) &&
+                 scale_recip_wide(lo32(nb47), rd, ed - 24u, &mb))) {
+        return false;
     }
-    const int32_t sat_v = q < 0 ? INT32_MIN : INT32_MAX;
-    if (k >= 31) return sat_v; /* |q| >= 2^28 */
-    const int32_t lim = INT32_MAX >> k; /* q 2^k fits int32 exactly when -lim - 1 <= q <= lim */
-    if (q > lim || q < -lim - 1) return sat_v;
-    return (int32_t)((uint32_t)q << k);
+    d->m1 = m1;
+    d->m2 = m2;
+    d->mb = mb;
+    return true;
+}
+
+/* Stage 4, the decoupling matrix Lg Lf h = H D^-1 B (Q7.24, into out with its determinant,
+ * Q5.26). The rows of D x = b below x1 are x2 = b2 / D22 + e12 x1, x3 = b3 / D33 - e13 x1
+ * (eq 3: e12 = r12 c12, e13 = r13 c13), so with H = [[h0, 0, 1], [h1, 1, 0]]
+ *   H D^-1 b = (g0 x1 + b3 / D33, g1 x1 + b2 / D22),  g0 = h0 - e13, g1 = h1 + e12,
+ * g in Q5.26 (e (Q.25) x 2 exactly), returned in g. False: |g| >= 16 or the determinant
+ * beyond Q5.26 (a numeric fault; near the gait |g| < 5). */
+static inline bool decoupling(const ctl_prep_t *p, const ctl_diff_t *td, const ctl_dinv_t *d, ctl_out_t *out,
+                              int32_t g[2])
+{
+    /* e12 = r12 c12, e13 = r13 c13: Q4.27 x Q.30 = Q.57 -> Q.25 (|.| < 2^29) */
+    const int32_t e12 = fx_mulhr(p->model.r12, td->c12 * 4), e13 = fx_mulhr(p->model.r13, td->c13 * 4);
+    /* g = h -+ 2 e taken modulo 2^32: it lies in [-2^30, 2^30) (|g| < 16, x2_ok) exactly when
+     * the true sum does, because the true sum stays inside (-3 2^30, 3 2^30), where wrapping
+     * moves any value outside that range to another one outside it: |2 e| <= 2^30 + 12 and |h|
+     * <= |c| + R + 2^7 + 1 < 2^31 - 2^9 (a Bezier sum: ctl_prep_t's margins, ctl_dots6) */
+    const int32_t g0 = (int32_t)((uint32_t)out->h1_rad[0] - (uint32_t)e13 * 2u);
+    const int32_t g1 = (int32_t)((uint32_t)out->h1_rad[1] + (uint32_t)e12 * 2u);
+    int32_t g0x, g1x;
+    if (__builtin_expect(!(x2_ok(g0, &g0x) && x2_ok(g1, &g1x)), 0)) return false;
+    /* Q4.27 x Q2.29 = Q.56, its high word; the constants 1/D33 and -1/D22 (Q4.27) enter at
+     * Q.56 with the rounding half (a00_q56, a11_q56; |.| < 2^61, and |g m| < 2^62: the sum
+     * fits int64). One rounding per entry; every entry fits. */
+    const int32_t a00 = hi32(mac(p->a00_q56, g0x, d->m1)), a01 = hi32(mac(p->a00_q56, g0x, d->m2));
+    const int32_t a10 = hi32(mac(HALF32, g1x, d->m1)), a11 = hi32(mac(p->a11_q56, g1x, d->m2));
+    out->lglfh[0][0] = a00;
+    out->lglfh[0][1] = a01;
+    out->lglfh[1][0] = a10;
+    out->lglfh[1][1] = a11;
+    /* det: Q.48 products -> Q5.26. A difference of two int32 x int32 products never
+     * overflows int64: a b <= 2^62 and c d >= -2^62 + 2^31, so |a b - c d| <= 2^63 - 2^31 */
+    const int64_t d26 = rs(mul(a00, a11) - mul(a01, a10), 22u);
+    if (__builtin_expect(!fits(d26), 0)) return false;
+    out->det_lglfh = lo32(d26);
+    g[0] = g0;
+    g[1] = g1;
+    return true;
 }
 
 /* Output k's Lf^2 h = c dtheta1^2 - H_k D^-1 bias, Q8.23, saturating quietly (*clipped),
@@ -367,98 +421,69 @@ static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_
     return sub_sat(out->v_rad_s2[k], lf2h, clipped);
 }
 
-/* built for the MCUs with -frename-registers (RV32: + -fschedule-insns -fsched-pressure),
- * linker/mcu.mk: the same arithmetic, ~35 fewer register moves a tick on the M4F */
-ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const ctl_state_t *x, const ctl_trig_t *t, ctl_out_t *out)
+/* Stage 5, the commands: Lf^2 h, v and w = v - Lf^2 h of both outputs (into out, w returned).
+ * They are commands, not model intermediates: they saturate quietly (the torque limit then
+ * clips u); a single stale sample at an impact drives them past Q8.23 and must not be a
+ * numeric fault. */
+static inline void commands(const ctl_prep_t *p, const int32_t c[2], const int32_t g[2], const ctl_dinv_t *d,
+                            const int32_t be[3], int32_t dq0, ctl_out_t *out, q8_23_t w[2])
 {
-    const q2_29_t *q = x->q_rad;
-    const q5_26_t *dq = x->dq_rad_s;
-    const q1_30_t s = x->s;
-    const model_fx_params_t *mp = &p->model;
-    int32_t cc[2];
-    int32_t be[3];
-    ctl_diff_t td;
-    if (__builtin_expect(p->bad, 0) || __builtin_expect(!outputs(p, s, q, dq, out, cc), 0)) goto numeric;
-    trig_diff(t, &td);
-    if (__builtin_expect(!bias(p, coriolis, t, &td, dq, be), 0)) goto numeric;
-    /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3), Q.20: c^2 from the Q2.28 cosines x 4 (Q.30,
-     * exact; |.| <= 2^30 + 12): Q.60 -> Q.28 (fx_mulhr, 1/2 LSB); -p (Q7.24) x c^2 (Q.28) =
-     * Q.52 -> Q.20, accumulated on p0 in Q.20 (ctl_prepare; each term < 2^27: no wrap).
-     * For any q det lies in [p0 - p12 - p13, p0] (default model: [50.8, 97.7], model-notes). */
-    const int32_t c12x = td.c12 * 4, c13x = td.c13 * 4; /* Q.30 */
-    const int32_t c12sq = fx_mulhr(c12x, c12x), c13sq = fx_mulhr(c13x, c13x);
-    const int32_t det = fx_mlahr(fx_mlahr(p->p0_q20, p->np12, c12sq), p->np13, c13sq); /* Q.20 */
-    if (__builtin_expect(det <= 0, 0)) goto numeric;
-    unsigned ed = 0;
-    const int32_t rd = ctl_recip((uint32_t)det, &ed); /* 1/det_raw = rd 2^-ed */
-    /* cofactor terms, Q.25: Q4.27 constant x Q.30 cosine = Q.57 -> Q.25 (|.| < 2^29: the
-     * constants are < 16, model_fx.h), nk3 = -k3 */
-    const int32_t k2 = fx_mulhr(mp->cf12, c12x), nk3 = fx_mulhr(p->ncf13, c13x);
-    const int32_t e12 = fx_mulhr(mp->r12, c12x), e13 = fx_mulhr(mp->r13, c13x);
-    /* -ef - k3, -k2 - k3 (Q.25; |ef|, |cf| < 8 so |.| < 2^29: no overflow) */
-    const int32_t n1 = p->nef_q25 + nk3, n2 = nk3 - k2;
-    /* n(bias) = ef b1 + k2 b2 - k3 b3: Q.25 x Q9.22 = Q.47 (< 2^61) -> Q.19 */
-    const int64_t nb47 = rs(mac(mac(mul(p->ef_q25, be[0]), k2, be[1]), nk3, be[2]), 28u);
-    if (__builtin_expect(!fits(nb47), 0)) goto numeric;
-    /* x1 = n / det: n R 2^-ed 2^20 (det Q.20): Q.25 n -> Q2.29 and Q.19 nb -> Q8.23 both
-     * need >> (ed - 24): >= 32 for det D >= 32 (default model: 32 or 33) */
-    int32_t m1, m2, mb;
-    const unsigned kd = recip_k(ed - 24u);
-    if (__builtin_expect(kd < 32u, 1)) {
-        const int32_t rk = recip_at32(rd, kd);
-        m1 = fx_mulhr(n1, rk);
-        m2 = fx_mulhr(n2, rk);
-        mb = fx_mulhr(lo32(nb47), rk);
-    } else if (!(scale_recip_wide(n1, rd, ed - 24u, &m1) && scale_recip_wide(n2, rd, ed - 24u, &m2) &&
-                 scale_recip_wide(lo32(nb47), rd, ed - 24u, &mb))) {
-        goto numeric;
-    }
-    /* g = h - e (Q5.26: e (Q.25) x 2 exactly, |e| < 16), then x 2 into Q4.27: |g| < 16, else
-     * a numeric fault (near the gait |g| < 5) */
-    int32_t g0, g1, g0x, g1x;
-    if (__builtin_expect(!(sub_ok(out->h1_rad[0], e13 * 2, &g0) && add_ok(out->h1_rad[1], e12 * 2, &g1) &&
-                           x2_ok(g0, &g0x) && x2_ok(g1, &g1x)),
-                         0))
-        goto numeric;
-    /* Lg Lf h, Q7.24: Q4.27 x Q2.29 = Q.56, its high word; the constants 1/D33 and -1/D22
-     * (Q4.27) enter at Q.56 with the rounding half (a00_q56, a11_q56; |.| < 2^61, and
-     * |g m| < 2^62: the sum fits int64). One rounding per entry; every entry fits. */
-    const int32_t a00 = hi32(mac(p->a00_q56, g0x, m1)), a01 = hi32(mac(p->a00_q56, g0x, m2));
-    const int32_t a10 = hi32(mac(HALF32, g1x, m1)), a11 = hi32(mac(p->a11_q56, g1x, m2));
-    out->lglfh[0][0] = a00;
-    out->lglfh[0][1] = a01;
-    out->lglfh[1][0] = a10;
-    out->lglfh[1][1] = a11;
-    /* det: Q.48 products -> Q5.26. A difference of two int32 x int32 products never
-     * overflows int64: a b <= 2^62 and c d >= -2^62 + 2^31, so |a b - c d| <= 2^63 - 2^31 */
-    const int64_t d26 = rs(mul(a00, a11) - mul(a01, a10), 22u);
-    if (__builtin_expect(!fits(d26), 0)) goto numeric;
-    const int32_t da = lo32(d26);
-    out->det_lglfh = da;
-    /* Lf^2 h, v and w are commands, not model intermediates: like ctl_linearise they
-     * saturate quietly (the torque limit then clips u); a single stale sample at an impact
-     * drives them past Q8.23 and must not be a numeric fault. */
     int clipped = 0;
-    q8_23_t w[2];
-    const int32_t dq0 = dq[0];
     q8_23_t l0, l1;
     if (__builtin_expect((uint32_t)dq0 + (1u << 28) < (1u << 29), 1)) { /* |dtheta1| < 4 rad/s */
         const int32_t sq27 = lo32(rs(mul(dq0, dq0), 25u));
-        l0 = lf2h_fast(cc[0], sq27, g0, mb, p->ninv_d33, be[2], &clipped);
-        l1 = lf2h_fast(cc[1], sq27, g1, mb, p->ninv_d22, be[1], &clipped);
+        l0 = lf2h_fast(c[0], sq27, g[0], d->mb, p->ninv_d33, be[2], &clipped);
+        l1 = lf2h_fast(c[1], sq27, g[1], d->mb, p->ninv_d22, be[1], &clipped);
     } else {
-        l0 = lf2h_wide(cc[0], dq0, g0, mb, mp->inv_d33, be[2], &clipped);
-        l1 = lf2h_wide(cc[1], dq0, g1, mb, mp->inv_d22, be[1], &clipped);
+        l0 = lf2h_wide(c[0], dq0, g[0], d->mb, p->model.inv_d33, be[2], &clipped);
+        l1 = lf2h_wide(c[1], dq0, g[1], d->mb, p->model.inv_d22, be[1], &clipped);
     }
     w[0] = command(p, out, 0, l0, &clipped);
     w[1] = command(p, out, 1, l1, &clipped);
+}
+
+/* u = n / det (Q9.22) for a Cramer numerator n (Q.47, int64) too large for the Q.25 path
+ * (|n| >= 2^53 - 2^21, so its high word h has |h| >= 2^21 - 1), with 1 / det = r 2^-ea (det
+ * Q5.26, r signed): u = 2 n r 2^-ea. n is normalised from its high word: z = clz(|h|) - 1 in
+ * [0, 10] (for h < 0 the leading ones, clz(~h)), nh = floor(n 2^z / 2^32) in +-[2^30, 2^31)
+ * (relative error < 2^-30), q = round(nh r / 2^32) (one SMMULR; |q| in [2^28, 2^30), relative
+ * error <= 2^-29), and u = q 2^k with k = 65 - z - ea: shifted left when k > 0 (saturated to
+ * int32 with the sign of n / det when it does not fit), rounded right when k < 0 (half up).
+ * Relative error about 1e-8 (r's 7e-9 and the two roundings): at most 5e-6 N m below the
+ * 512 N m the format holds. Instead of the exact 64-bit division (ctl_div_round_sat with
+ * __udivmoddi4: ~84 instructions a call on the M4F). */
+static int32_t __attribute__((noinline)) div_wide(int64_t n, int32_t r, unsigned ea)
+{
+    const int32_t h = hi32(n);
+    const uint32_t ah = (uint32_t)(h ^ (h >> 31)); /* |h| (h >= 0) or |h| - 1: >= 2^21 - 2 */
+    const unsigned z = (unsigned)__builtin_clz(ah) - 1u; /* [0, 10] */
+    const int32_t nh = hi32((int64_t)((uint64_t)n << z)); /* the sign bit kept: |n 2^z| < 2^63 */
+    const int32_t q = fx_mulhr(nh, r);
+    const int k = 65 - (int)z - (int)ea; /* [-6, 34] */
+    if (k <= 0) {
+        const unsigned sh = (unsigned)-k;
+        return sh == 0u ? q : (q + (1 << (sh - 1u))) >> sh; /* |q| < 2^30: no overflow */
+    }
+    const int32_t sat_v = q < 0 ? INT32_MIN : INT32_MAX;
+    if (k >= 31) return sat_v; /* |q| >= 2^28 */
+    const int32_t lim = INT32_MAX >> k; /* q 2^k fits int32 exactly when -lim - 1 <= q <= lim */
+    if (q > lim || q < -lim - 1) return sat_v;
+    return (int32_t)((uint32_t)q << k);
+}
+
+/* Stage 6, the torques: u = (Lg Lf h)^-1 w by Cramer's rule with one reciprocal of det Lg Lf
+ * h (ctl_recip). CTL_ESINGULAR (u = 0) when |det| < CTL_DET_MIN. */
+static inline ctl_err_t torques(ctl_out_t *out, const q8_23_t w[2])
+{
+    const int32_t a00 = out->lglfh[0][0], a01 = out->lglfh[0][1], a10 = out->lglfh[1][0], a11 = out->lglfh[1][1];
+    const int32_t da = out->det_lglfh;
     if (da > -CTL_DET_MIN_Q5_26 && da < CTL_DET_MIN_Q5_26) {
         out->u_nm[0] = 0;
         out->u_nm[1] = 0;
         return CTL_ESINGULAR;
     }
-    /* u = A^-1 w by Cramer: numerators Q7.24 x Q8.23 = Q.47 (a difference of two int32
-     * products: no overflow, see det above) -> Q.25 */
+    /* numerators Q7.24 x Q8.23 = Q.47 (a difference of two int32 products: no overflow, see
+     * decoupling) -> Q.25 */
     const int64_t n0 = mul(a11, w[0]) - mul(a01, w[1]);
     const int64_t nn1 = mul(a00, w[1]) - mul(a10, w[0]);
     const int64_t u0n = rs(n0, 22u), u1n = rs(nn1, 22u);
@@ -489,10 +514,60 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const ctl_state_t *x,
     out->u_nm[0] = u0;
     out->u_nm[1] = u1;
     return CTL_OK;
-numeric: { /* every output 0 (s kept): nothing of a failed evaluation reaches the telemetry */
+}
+
+/* A numeric fault: every output 0 (s kept), so nothing of a failed evaluation reaches the
+ * telemetry. Out of line: the hot path only branches to it. */
+static ctl_err_t __attribute__((noinline, cold)) numeric(ctl_out_t *out, q1_30_t s)
+{
     static const ctl_out_t zero = {0};
     *out = zero;
     out->s = s;
     return CTL_ENUMERIC;
 }
+
+/* built for the MCUs with -frename-registers (RV32: + -fschedule-insns -fsched-pressure),
+ * linker/mcu.mk: the same arithmetic, ~35 fewer register moves a tick on the M4F */
+ctl_err_t ctl_law_fast(const ctl_prep_t *p, const ctl_state_t *x, const ctl_trig_t *t, ctl_out_t *out)
+{
+    const q5_26_t *dq = x->dq_rad_s;
+    const q1_30_t s = x->s;
+    int32_t c[2], be[3], g[2];
+    ctl_diff_t td;
+    ctl_dinv_t d;
+    q8_23_t w[2];
+    if (__builtin_expect(p->bad, 0) || __builtin_expect(!outputs(p, s, x->q_rad, dq, out, c), 0))
+        return numeric(out, s);
+    trig_diff(t, &td);
+    if (__builtin_expect(!bias(p, t, &td, dq, be), 0)) return numeric(out, s);
+    if (__builtin_expect(!solve_d(p, &td, be, &d), 0)) return numeric(out, s);
+    if (__builtin_expect(!decoupling(p, &td, &d, out, g), 0)) return numeric(out, s);
+    commands(p, c, g, &d, be, dq[0], out, w);
+    return torques(out, w);
+}
+
+/* The stateless forms (tests, host tools): the preparation, the trig and the phase per call. */
+static ctl_err_t law_once(const ctl_prep_t *prep, const gait_fx_t *gait, const q2_29_t q_rad[3],
+                          const q5_26_t dq_rad_s[3], ctl_out_t *out)
+{
+    ctl_trig_t t;
+    ctl_trig(q_rad, &t);
+    const ctl_state_t x = ctl_state(q_rad, dq_rad_s, ctl_phase(gait, q_rad[0]));
+    return ctl_law_fast(prep, &x, &t, out);
+}
+
+ctl_err_t ctl_hzd(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                  const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out)
+{
+    ctl_prep_t prep;
+    ctl_prepare_hzd(gait, model, gains, &prep);
+    return law_once(&prep, gait, q_rad, dq_rad_s, out);
+}
+
+ctl_err_t ctl_ctc(const gait_fx_t *gait, const model_fx_params_t *model, const ctl_gains_t *gains,
+                  const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out)
+{
+    ctl_prep_t prep;
+    ctl_prepare_ctc(gait, model, gains, &prep);
+    return law_once(&prep, gait, q_rad, dq_rad_s, out);
 }

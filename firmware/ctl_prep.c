@@ -29,7 +29,8 @@ static void elevate(int64_t a[GAIT_MAX_DEGREE + 1], int32_t m)
 /* sat() out of line, for the prep-time code (keeps ctl_prepare small; not per tick) */
 static int32_t __attribute__((noinline)) psat(int64_t x, int *bad) { return sat(x, bad); }
 
-void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *p)
+/* everything but the Coriolis coefficients (left 0: the CTC law) */
+static void __attribute__((noinline)) prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *p)
 {
     static const ctl_prep_t zero = {0};
     *p = zero;
@@ -105,4 +106,16 @@ void ctl_prepare(const gait_fx_t *g, const model_fx_params_t *model, const ctl_g
         }
     }
     p->bad = bad != 0;
+}
+
+void ctl_prepare_hzd(const gait_fx_t *g, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *p)
+{
+    prepare(g, model, gains, p);
+    p->cdq12 = model->d12c;
+    p->cdq13 = model->d13c;
+}
+
+void ctl_prepare_ctc(const gait_fx_t *g, const model_fx_params_t *model, const ctl_gains_t *gains, ctl_prep_t *p)
+{
+    prepare(g, model, gains, p);
 }

@@ -108,7 +108,7 @@ static uint32_t walk_step(fw_t *fw, const hal_sensors_t *sn, q9_22_t torque_nm[H
     uint32_t f = fw_sup_check_fall_cos(&fw->cfg, fw->est.q_rad, trig.cos_q[0]);
     if (f != FW_FAULT_NONE) return f;
     ctl_out_t out;
-    ctl_err_t e = ctl_law_fast(&fw->prep, fw->coriolis, &fw->est.x, &trig, &out);
+    ctl_err_t e = ctl_law_fast(&fw->prep, &fw->est.x, &trig, &out);
     copy_outputs(fw, &out);
     if (e != CTL_OK) return e == CTL_ESINGULAR ? FW_FAULT_SINGULAR : FW_FAULT_NUMERIC;
     /* ctl_saturate only when a torque is out of range (it changes nothing and returns false

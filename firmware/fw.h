@@ -109,7 +109,6 @@ typedef struct {
      * written nowhere else): */
     uint32_t stale_limit_us; /* stale_limit_ticks * tick_us, saturated at UINT32_MAX */
     uint32_t step_limit_us;  /* floor(3 tick_us / 2): a longer time stamp step is a deadline miss */
-    bool coriolis;           /* controller != FW_CTL_CTC: ctl_law_fast's coriolis argument */
     int64_t swap_theta1_min; /* the least theta1 with phase >= swap_phase_min (fw_est_swap_theta1_min) */
 } fw_t;
 
@@ -122,7 +121,7 @@ fw_err_t fw_gait_validate(const gait_fx_t *gait);
 
 /* Validate and copy cfg and gait into fw (model parameters: MODEL_FX_PARAMS_DEFAULT),
  * state INIT, counters zero. FW_EGAITRANGE when the gait's Bezier points lie beyond the
- * fast law's ranges (ctl_prepare: ctl.h, CTL_MID_SPAN). On error fw is left in state FAULT
+ * fast law's ranges (ctl_prepare_hzd / _ctc: ctl.h, CTL_MID_SPAN). On error fw is left in state FAULT
  * with no cause. */
 fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait);
 
@@ -130,7 +129,7 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait);
  * the host by model_fx_params_from). Checked: every inertia and gravity term > 0, det D > 0
  * in its worst configuration (p0 > p12 + p13), inv_d22, inv_d33, r12, r13 consistent with
  * d22, d33, d12c, d13c within 0.1 %, and every constant inside the fast law's formats
- * (ctl_prepare, ctl.h). FW_ENULL, FW_EMODEL, FW_ESTATE while WALK (never
+ * (ctl_prepare_hzd / _ctc, ctl.h). FW_ENULL, FW_EMODEL, FW_ESTATE while WALK (never
  * mid-walk); nothing changes on an error. */
 fw_err_t fw_set_model_params(fw_t *fw, const model_fx_params_t *params);
 

@@ -55,6 +55,15 @@ fw_err_t fw_gait_validate(const gait_fx_t *g)
     return FW_OK;
 }
 
+/* the law's constants for the configured controller (ctl_law_fast runs what is prepared) */
+static void prepare_law(fw_t *fw)
+{
+    if (fw->cfg.controller == FW_CTL_CTC)
+        ctl_prepare_ctc(&fw->gait, &fw->model, &fw->gains, &fw->prep);
+    else
+        ctl_prepare_hzd(&fw->gait, &fw->model, &fw->gains, &fw->prep);
+}
+
 fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
 {
     if (fw == NULL) return FW_ENULL;
@@ -69,7 +78,7 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
     fw->model = MODEL_FX_PARAMS_DEFAULT;
     fw->gains.kp_per_s2 = cfg->kp_per_s2;
     fw->gains.kd_per_s = cfg->kd_per_s;
-    ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep);
+    prepare_law(fw);
     if (fw->prep.bad) return FW_EGAITRANGE; /* beyond the fast law's ranges (ctl.h: CTL_MID_SPAN) */
     fw_est_init(&fw->est, HAL_LEG_A);
     fw->last_now_us = 0;
@@ -82,7 +91,6 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
     const uint64_t stale_us = (uint64_t)cfg->stale_limit_ticks * (uint64_t)cfg->tick_us;
     fw->stale_limit_us = stale_us > UINT32_MAX ? UINT32_MAX : (uint32_t)stale_us;
     fw->step_limit_us = (uint32_t)((3u * (uint64_t)cfg->tick_us) / 2u);
-    fw->coriolis = cfg->controller != FW_CTL_CTC;
     fw->swap_theta1_min = fw_est_swap_theta1_min(&fw->gait, cfg->swap_phase_min);
     fw->tel.state = FW_STATE_INIT;
     fw->tel.stance_leg = HAL_LEG_A;
@@ -112,10 +120,10 @@ fw_err_t fw_set_model_params(fw_t *fw, const model_fx_params_t *m)
         return FW_EMODEL;
     const model_fx_params_t old = fw->model;
     fw->model = *m;
-    ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep); /* the law's constants come from the model */
+    prepare_law(fw); /* the law's constants come from the model */
     if (fw->prep.bad) { /* a constant beyond the fast law's formats (ctl.h): keep the old model */
         fw->model = old;
-        ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep);
+        prepare_law(fw);
         return FW_EMODEL;
     }
     return FW_OK;

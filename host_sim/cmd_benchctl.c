@@ -21,7 +21,7 @@ static const char USAGE[] =
     "  Times the controller on the host: ns per fw_step (fixed point, whole firmware step in\n"
     "  WALK), per fixed-point control law alone (ctl_trig + ctl_law_fast on constants\n"
     "  prepared once, as fw_step runs it), per ctl_hzd (the stateless API: it also redoes\n"
-    "  ctl_prepare, the gait's degree elevation, every call) and per ref_ctl_step (double\n"
+    "  ctl_prepare_hzd, the gait's degree elevation, every call) and per ref_ctl_step (double\n"
     "  reference, host_sim/ref_ctl.c), over states on the default gait. Prints the median\n"
     "  of N runs (default 7) of M steps each (default 20000). Timing figures only: nothing\n"
     "  here passes or fails on speed.\n";
@@ -134,7 +134,7 @@ int main(int argc, char **argv)
     static const ctl_gains_t gains = {FX_Q16_15(100.0), FX_Q16_15(20.0)};
     double t_fw[MAX_RUNS], t_law[MAX_RUNS], t_ctl[MAX_RUNS], t_ref[MAX_RUNS];
     ctl_prep_t prep;
-    ctl_prepare(g, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
+    ctl_prepare_hzd(g, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
     q1_30_t sf[NSTATES];
     for (int n = 0; n < NSTATES; n++) sf[n] = ctl_phase(g, qf[n][0]);
     volatile int32_t sink = 0;
@@ -168,7 +168,7 @@ int main(int argc, char **argv)
             ctl_out_t out;
             ctl_trig(qf[i % NSTATES], &tr);
             const ctl_state_t x = ctl_state(qf[i % NSTATES], dqf[i % NSTATES], sf[i % NSTATES]);
-            (void)ctl_law_fast(&prep, true, &x, &tr, &out);
+            (void)ctl_law_fast(&prep, &x, &tr, &out);
             sink += out.u_nm[0];
         }
         t_law[r] = (now_ns() - t0) / iters;
@@ -192,7 +192,7 @@ int main(int argc, char **argv)
     printf("controller step time on this host (median of %d runs x %d steps)\n", runs, iters);
     printf("  fw_step  (fixed point, whole firmware step) %8.1f ns\n", median(t_fw, runs));
     printf("  law      (fixed point, trig + HZD law only) %8.1f ns\n", median(t_law, runs));
-    printf("  ctl_hzd  (stateless: + ctl_prepare per call)%8.1f ns\n", median(t_ctl, runs));
+    printf("  ctl_hzd  (stateless: + ctl_prepare_hzd)     %8.1f ns\n", median(t_ctl, runs));
     printf("  ref_ctl  (double reference, HZD + PD)       %8.1f ns\n", median(t_ref, runs));
     return 0;
 }

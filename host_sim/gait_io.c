@@ -261,7 +261,7 @@ int gait_to_fx(const gait_t *g, gait_fx_t *out, char *err, size_t n)
     ctl_prep_t prep;
     const fw_config_t c = fw_config_default();
     const ctl_gains_t gains = {c.kp_per_s2, c.kd_per_s};
-    ctl_prepare(&fx, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
+    ctl_prepare_hzd(&fx, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
     if (prep.bad) return fail(err, n, "%s (firmware/ctl.h CTL_MID_SPAN)", fw_strerror(FW_EGAITRANGE));
     *out = fx;
     return 0;

@@ -246,7 +246,7 @@ static void test_fast_law_bezier_matches_bernstein_reference(void **state)
             }
         }
         ctl_prep_t prep;
-        ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
+        ctl_prepare_ctc(&g, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
         assert_false(prep.bad);
         /* the ends, one LSB inside them (where the law's scaled operands 4 s, 4 t are
          * largest) and random phases */
@@ -260,8 +260,8 @@ static void test_fast_law_bezier_matches_bernstein_reference(void **state)
         ctl_trig(q, &t);
         ctl_out_t o0, o1;
         const ctl_state_t x0 = ctl_state(q, dq0, s_fx), x1 = ctl_state(q, dq1, s_fx);
-        (void)ctl_law_fast(&prep, false, &x0, &t, &o0);
-        (void)ctl_law_fast(&prep, false, &x1, &t, &o1);
+        (void)ctl_law_fast(&prep, &x0, &t, &o0);
+        (void)ctl_law_fast(&prep, &x1, &t, &o1);
         for (int k = 0; k < 2; k++) {
             double b, db, d2b, lo = a[k][0], hi = a[k][0];
             ref_bezier(a[k], m, s, &b, &db, &d2b);

@@ -341,24 +341,24 @@ static void test_numeric_fault_returns_zero_outputs(void **state)
     gait_fx_t g = GAIT_BOOK;
     g.degree = 2;
     ctl_prep_t prep;
-    ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
+    ctl_prepare_hzd(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
     assert_true(prep.bad);
     ctl_trig_t t;
     ctl_trig(q, &t);
     const q5_26_t dq_slow[3] = {FX_Q5_26(1.0), 0, 0};
     memset(&out, 0x5A, sizeof out);
     const ctl_state_t x = ctl_state(q, dq_slow, s);
-    assert_int_equal(ctl_law_fast(&prep, true, &x, &t, &out), CTL_ENUMERIC);
+    assert_int_equal(ctl_law_fast(&prep, &x, &t, &out), CTL_ENUMERIC);
     assert_memory_equal(&out, &zero, sizeof out);
     /* (3) weights within 2^10 LSB of int32's end (beyond the margin the dot kernel's 64-bit
      * sums need: |c| + R <= 2^31 - 2^10) are refused at prepare time: a constant output at 4 rad minus
      * 100 LSB; at 3.9 rad it is accepted */
     g = GAIT_BOOK;
     for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[0][i] = INT32_MAX - 100;
-    ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
+    ctl_prepare_hzd(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
     assert_true(prep.bad);
     for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[0][i] = FX_Q2_29(3.9);
-    ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
+    ctl_prepare_hzd(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
     assert_false(prep.bad);
     /* (4) a weight set with a point 2 rad (CTL_MID_SPAN = 2^30 LSB of Q2.29) or more from its
      * middle one (w_3) is refused (the doubled weights would not fit int32); one LSB less is
@@ -371,7 +371,7 @@ static void test_numeric_fault_returns_zero_outputs(void **state)
         for (int k = 0; k < 2; k++)
             for (int i = 0; i <= GAIT_MAX_DEGREE; i++) g.alpha_rad[k][i] = FX_Q2_29(-1.0);
         g.alpha_rad[0][0] = FX_Q2_29(-1.0) + span;
-        ctl_prepare(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
+        ctl_prepare_hzd(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, &prep);
         assert_int_equal(prep.bad, span >= CTL_MID_SPAN);
     }
 }

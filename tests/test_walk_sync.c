@@ -180,7 +180,7 @@ static void test_fw_set_model_params(void **st)
         ctl_trig(q, &t);
         ctl_out_t fast, ref98, ref981;
         const ctl_state_t x = ctl_state(q, dq, ctl_phase(&fw.gait, q[0]));
-        assert_int_equal(ctl_law_fast(&fw.prep, true, &x, &t, &fast), CTL_OK);
+        assert_int_equal(ctl_law_fast(&fw.prep, &x, &t, &fast), CTL_OK);
         assert_int_equal(ctl_hzd(&fw.gait, &m98, &fw.gains, q, dq, &ref98), CTL_OK);
         assert_int_equal(ctl_hzd(&fw.gait, &MODEL_FX_PARAMS_DEFAULT, &fw.gains, q, dq, &ref981), CTL_OK);
         for (int k = 0; k < 2; k++) assert_int_equal(fast.u_nm[k], ref98.u_nm[k]);

@@ -75,7 +75,7 @@ int main(void)
                 ctl_trig_t trig;
                 ctl_out_t o;
                 ctl_trig(g_copy.est.q_rad, &trig);
-                if (ctl_law_fast(&g_copy.prep, g_copy.coriolis, &g_copy.est.x, &trig, &o) == CTL_OK &&
+                if (ctl_law_fast(&g_copy.prep, &g_copy.est.x, &trig, &o) == CTL_OK &&
                     takes_wide(&o)) {
                     bench_tag();
                     divided++;
