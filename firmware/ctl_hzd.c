@@ -26,17 +26,22 @@
  */
 
 /* Row k of H times a vector x (x[0..2] for theta1..3): h_k x1 + x_{a_k}, with a_0 = theta3,
- * a_1 = theta2. h in Q5.26, x with fx fraction bits; the result has fx + 26 - shift. */
-static int32_t h_row(q5_26_t h_k, int k, const int32_t x[3], unsigned shift)
+ * a_1 = theta2. h in Q5.26, x with fx fraction bits: exact, fx + 26 fraction bits (|.| < 2^62). */
+static int64_t h_row64(q5_26_t h_k, int k, const int32_t x[3])
 {
-    int64_t acc = (int64_t)h_k * (int64_t)x[0];                  /* fx + 26, < 2^62 */
-    acc += (int64_t)x[k == 0 ? 2 : 1] * ((int64_t)1 << 26);       /* < 2^57 */
-    return fx_sat32(ctl_round_shift64(acc, shift));
+    return (int64_t)h_k * (int64_t)x[0] + (int64_t)x[k == 0 ? 2 : 1] * ((int64_t)1 << 26);
 }
 
-/* s, y, H's first column, dy = H q' and the curvature term -b''(s) (s' dtheta1)^2 of Lf^2 h. */
+/* The same rounded to fx + 26 - shift fraction bits and saturated to int32. */
+static int32_t h_row(q5_26_t h_k, int k, const int32_t x[3], unsigned shift)
+{
+    return fx_sat32(ctl_round_shift64(h_row64(h_k, k, x), shift));
+}
+
+/* s, y, H's first column, dy = H q' and the curvature term -b''(s) (s' dtheta1)^2 of Lf^2 h
+ * (Q.46, exact product: Lf^2 h is rounded and saturated once, in linearise). */
 static void outputs(const gait_fx_t *gait, const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out,
-                    q8_23_t curv_rad_s2[2])
+                    int64_t curv_q46[2])
 {
     out->s = ctl_phase(gait, q_rad[0]);
     const q5_26_t sdot = fx_mul(gait->ds_dtheta1_per_rad, dq_rad_s[0], 26u); /* s' dtheta1, Q5.26 */
@@ -48,7 +53,7 @@ static void outputs(const gait_fx_t *gait, const q2_29_t q_rad[3], const q5_26_t
         out->y_rad[k] = fx_sub(q_rad[qa], b.b_rad);
         out->h1_rad[k] = fx_neg(fx_mul(b.db_ds_rad, gait->ds_dtheta1_per_rad, 26u));
         out->dy_rad_s[k] = h_row(out->h1_rad[k], k, dq_rad_s, 26u);
-        curv_rad_s2[k] = fx_neg(fx_mul(b.d2b_ds2_rad, sdot2, 23u));
+        curv_q46[k] = -(int64_t)b.d2b_ds2_rad * sdot2; /* Q8.23 x Q8.23 = Q.46, |.| <= 2^62 */
     }
 }
 
@@ -101,8 +106,8 @@ static ctl_err_t linearise(const gait_fx_t *gait, const model_fx_params_t *model
                            const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], model_fx_err_t bias_err,
                            const q9_22_t bias_nm[3], ctl_out_t *out)
 {
-    q8_23_t curv[2];
-    outputs(gait, q_rad, dq_rad_s, out, curv);
+    int64_t curv_q46[2];
+    outputs(gait, q_rad, dq_rad_s, out, curv_q46);
     out->u_nm[0] = 0;
     out->u_nm[1] = 0;
     /* D(q), eq (3) */
@@ -116,8 +121,10 @@ static ctl_err_t linearise(const gait_fx_t *gait, const model_fx_params_t *model
     if (model_fx_solve(model, &in, bias_nm, d_inv_bias) != MODEL_FX_OK) return numeric(out);
     q8_23_t w[2];
     for (int k = 0; k < 2; k++) {
-        /* Lf^2 h = -b'' (s' dtheta1)^2 - H D^-1 bias */
-        out->lf2h_rad_s2[k] = fx_sub(curv[k], h_row(out->h1_rad[k], k, d_inv_bias, 26u));
+        /* Lf^2 h = -b'' (s' dtheta1)^2 - H D^-1 bias: H_k D^-1 bias (Q5.26 x Q8.23 = Q.49) rounded
+         * to Q.46 (|.| < 2^58), the difference (< 2^63) rounded and saturated once into Q8.23 */
+        const int64_t hdb_q46 = ctl_round_shift64(h_row64(out->h1_rad[k], k, d_inv_bias), 3u);
+        out->lf2h_rad_s2[k] = fx_sat32(ctl_round_shift64(curv_q46[k] - hdb_q46, 23u));
         /* v = -Kp y - Kd dy */
         const q8_23_t kp_y = fx_mul(gains->kp_per_s2, out->y_rad[k], 21u);    /* 15 + 29 - 21 = 23 */
         const q8_23_t kd_dy = fx_mul(gains->kd_per_s, out->dy_rad_s[k], 18u); /* 15 + 26 - 18 = 23 */

@@ -17,30 +17,11 @@
 #include "model_fx.h"
 #include "ref_ctl.h"
 #include "testutil.h"
-
-#define P29 (1.0 / 536870912.0)
-#define P30 (0.5 * P29)
-#define P28 (2.0 * P29)
-#define P26 (8.0 * P29)
-#define P23 (64.0 * P29)
-#define P22 (128.0 * P29)
+#include "ctl_states.h"
 
 static const ctl_gains_t GAINS = {FX_Q16_15(100.0), FX_Q16_15(20.0)};
 
 static double urand(double lo, double hi) { return test_urand_libc(lo, hi); }
-
-/* The firmware gait as the reference sees it: the same (already rounded) numbers. */
-static ref_gait_t ref_gait_of(const gait_fx_t *g)
-{
-    ref_gait_t r;
-    memset(&r, 0, sizeof r);
-    r.degree = g->degree;
-    for (int k = 0; k < 2; k++)
-        for (int i = 0; i <= g->degree; i++) r.alpha_rad[k][i] = g->alpha_rad[k][i] * P29;
-    r.theta1_plus_rad = g->theta1_plus_rad * P29;
-    r.theta1_minus_rad = g->theta1_minus_rad * P29;
-    return r;
-}
 
 static ref_ctl_cfg_t ref_cfg(ref_law_t law)
 {
@@ -54,32 +35,12 @@ static ref_ctl_cfg_t ref_cfg(ref_law_t law)
     return c;
 }
 
-/* A random state near the book gait: on the constraint surface plus output errors up
- * to 0.05 rad and rate errors up to 0.5 rad/s; stance rate 0.8 .. 2.2 rad/s. Returned
- * both as the fixed-point inputs and as the doubles they represent exactly. */
-static void random_state(const ref_gait_t *rg, q2_29_t qf[3], q5_26_t dqf[3], double q[3], double dq[3])
-{
-    double s = urand(0.02, 0.98), b0[3], b1[3];
-    double sp = 1.0 / (rg->theta1_minus_rad - rg->theta1_plus_rad);
-    ref_bezier(rg->alpha_rad[0], rg->degree, s, b0);
-    ref_bezier(rg->alpha_rad[1], rg->degree, s, b1);
-    double qq[3] = {rg->theta1_plus_rad + s / sp, b1[0] + urand(-0.05, 0.05), b0[0] + urand(-0.05, 0.05)};
-    double d1 = urand(0.8, 2.2);
-    double dd[3] = {d1, b1[1] * sp * d1 + urand(-0.5, 0.5), b0[1] * sp * d1 + urand(-0.5, 0.5)};
-    for (int i = 0; i < 3; i++) {
-        qf[i] = (q2_29_t)lround(qq[i] / P29);
-        dqf[i] = (q5_26_t)lround(dd[i] / P26);
-        q[i] = qf[i] * P29;
-        dq[i] = dqf[i] * P26;
-    }
-}
-
 /*
- * Tolerances. The double reference and the fixed-point law differ by (1) the
- * fixed-point model (D, C dq + G: a few LSB of Q6.25 / Q9.22, about 1e-6 N m; the
+ * Tolerances. The double reference and the fixed-point laws (the fast one fw_step runs and
+ * the readable one, ctl_hzd_ref / ctl_ctc_ref) differ by (1) the fixed-point model (D, C dq + G: a few LSB of Q6.25 / Q9.22, about 1e-6 N m; the
  * solve to Q8.23 adds 1.2e-7 rad/s^2), (2) the Bezier rounding (a few LSB, measured in
  * test_ctl_bezier) and (3) the ds/dtheta1 constant, rounded to Q5.26 (relative 1e-8).
- * Propagated through (Lg Lf h)^-1 (entries <= 5 near the gait, model-notes.md) and
+ * Propagated through (Lg Lf h)^-1 (entries <= 5 near the gait) and
  * |v - Lf^2 h| <= ~60, each contributes a few 1e-6 to 1e-5 N m; we allow 2e-4 N m
  * (840 LSB of Q9.22, 3e-6 of u_max; measured worst about 2e-5). y: 16 LSB of Q2.29;
  * dy: 1e-6 rad/s.
@@ -95,30 +56,34 @@ static void compare_with_reference(ref_law_t law)
     const gait_fx_t *g = &GAIT_BOOK;
     ref_gait_t rg = ref_gait_of(g);
     ref_ctl_cfg_t rc = ref_cfg(law);
-    double worst_u = 0.0;
+    double worst_u[2] = {0.0, 0.0};
     for (int n = 0; n < 500; n++) {
         q2_29_t qf[3];
         q5_26_t dqf[3];
         double q[3], dq[3];
         random_state(&rg, qf, dqf, q, dq);
-        ctl_out_t out;
-        ctl_err_t e = (law == REF_LAW_HZD) ? ctl_hzd(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out)
-                                           : ctl_ctc(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out);
-        assert_int_equal(e, CTL_OK);
         double u_ref[2];
         ref_ctl_out_t ro;
         assert_int_equal(ref_ctl_step(&rg, &rc, q, dq, u_ref, &ro), 0);
-        assert_true(fabs(out.s * P30 - ro.s) <= 1e-8);
-        for (int k = 0; k < 2; k++) {
-            assert_true(fabs(out.y_rad[k] * P29 - ro.y_rad[k]) <= TOL_Y_RAD);
-            assert_true(fabs(out.dy_rad_s[k] * P26 - ro.dy_rad_s[k]) <= TOL_DY_RAD_S);
-            double eu = fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]);
-            worst_u = fmax(worst_u, eu);
-            assert_true(eu <= TOL_U_NM);
+        for (int impl = 0; impl < 2; impl++) { /* the fast law, the readable law */
+            ctl_out_t out;
+            const ctl_err_t e = (law == REF_LAW_HZD)
+                                    ? (impl == 0 ? ctl_hzd : ctl_hzd_ref)(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out)
+                                    : (impl == 0 ? ctl_ctc : ctl_ctc_ref)(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out);
+            assert_int_equal(e, CTL_OK);
+            assert_true(fabs(out.s * P30 - ro.s) <= 1e-8);
+            for (int k = 0; k < 2; k++) {
+                assert_true(fabs(out.y_rad[k] * P29 - ro.y_rad[k]) <= TOL_Y_RAD);
+                assert_true(fabs(out.dy_rad_s[k] * P26 - ro.dy_rad_s[k]) <= TOL_DY_RAD_S);
+                const double eu = fabs(out.u_nm[k] * P22 - ro.u_unsat_nm[k]);
+                worst_u[impl] = fmax(worst_u[impl], eu);
+                assert_true(eu <= TOL_U_NM);
+            }
+            assert_true(fabs(out.det_lglfh * P26 - ro.det_lglfh) <= TOL_DET);
         }
-        assert_true(fabs(out.det_lglfh * P26 - ro.det_lglfh) <= TOL_DET);
     }
-    print_message("%s: worst |u_fx - u_ref| = %.3g N m over 500 states\n", law == REF_LAW_HZD ? "hzd" : "ctc", worst_u);
+    print_message("%s: worst |u_fx - u_ref| over 500 states: fast law %.3g N m, readable law %.3g N m\n",
+                  law == REF_LAW_HZD ? "hzd" : "ctc", worst_u[0], worst_u[1]);
 }
 
 static void test_hzd_matches_reference_near_the_gait(void **state)
@@ -191,38 +156,8 @@ static void test_closed_loop_gives_ydd_equal_v(void **state)
     print_message("worst |ydd - v|: hzd %.3g, ctc (minus H D^-1 C dq) %.3g rad/s^2\n", worst[0], worst[1]);
 }
 
-/* det Lg Lf h with H = [[h0, 0, 1], [h1, 1, 0]] and rows r_i of D^-1 B is
- * det(h0 r1 + r3, h1 r1 + r2) = h0 det(r1, r2) + h1 det(r3, r1) + det(r3, r2): linear in
- * (h0, h1). A gait with the minimum-norm (h0, h1) making it 0 at the phase-0.5 state of
- * the book gait (D^-1 B from the double model): linear Bezier curves through that state
- * with slopes b_k' = -h_k / s'. Returns the gait and the state. */
-static gait_fx_t singular_gait_scaled(double q[3], double lambda);
+/* A gait whose decoupling matrix is singular at the phase-0.5 state q (ctl_states.h). */
 static gait_fx_t singular_gait(double q[3]) { return singular_gait_scaled(q, 1.0); }
-/* the same with H's first column lambda (h0, h1): det Lg Lf h = (1 - lambda) det(r3, r2) */
-static gait_fx_t singular_gait_scaled(double q[3], double lambda)
-{
-    gait_fx_t g = GAIT_BOOK;
-    ref_gait_t rg = ref_gait_of(&g);
-    double sp = 1.0 / (rg.theta1_minus_rad - rg.theta1_plus_rad), b0[3], b1[3];
-    ref_bezier(rg.alpha_rad[0], rg.degree, 0.5, b0);
-    ref_bezier(rg.alpha_rad[1], rg.degree, 0.5, b1);
-    q[0] = rg.theta1_plus_rad + 0.5 / sp;
-    q[1] = b1[0];
-    q[2] = b0[0];
-    double h[2];
-    test_singular_h(q, h);
-    h[0] *= lambda;
-    h[1] *= lambda;
-    double slope[2] = {-h[0] / sp, -h[1] / sp}, mid[2] = {q[2], q[1]};
-    /* inside Q5.26, and the linear curves within 2 rad of their middle points (CTL_MID_SPAN:
-     * the torso's spans 3.7 rad) */
-    assert_true(fabs(slope[0]) < 3.9 && fabs(slope[1]) < 3.9);
-    g.degree = 3;
-    for (int k = 0; k < 2; k++)
-        for (int i = 0; i <= 6; i++)
-            g.alpha_rad[k][i] = (i <= 3) ? (q2_29_t)lround((mid[k] + slope[k] * (i / 3.0 - 0.5)) / P29) : 0;
-    return g;
-}
 
 static void test_singular_decoupling_is_reported_and_gives_zero_torque(void **state)
 {
@@ -238,7 +173,7 @@ static void test_singular_decoupling_is_reported_and_gives_zero_torque(void **st
     assert_int_equal(out.u_nm[0], 0);
     assert_int_equal(out.u_nm[1], 0);
     assert_int_equal(ctl_ctc(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_ESINGULAR);
-    /* on the book gait the same state is far from singular: det in model-notes' range */
+    /* on the book gait the same state is far from singular: det in the gait's range */
     assert_int_equal(ctl_hzd(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
     assert_true(out.det_lglfh * P26 > -0.7 && out.det_lglfh * P26 < -0.3);
 }
