@@ -117,12 +117,13 @@ _Static_assert(offsetof(ctl_prep_t, w0_rad) == 0 && offsetof(ctl_prep_t, off_hw)
 _Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 48 &&
                    offsetof(ctl_prep_t, w2_rad) - offsetof(ctl_prep_t, w0_rad) == 96,
                "dot kernel layout");
-#if defined(__GNUC__) && defined(__thumb2__) && !defined(CTL_DOTS_C)
-#define CTL_DOTS_ASM 1
+#if defined(__GNUC__) && defined(__thumb2__)
 /* Thumb-2 (M3, M4F): the six basis values stay in r2-r7, the weights come four and two at a
  * time (LDM), each accumulator starts from its offset (LDRD at a fixed distance from the
  * advancing weight pointer) and leaves as its high word: 10 instructions a set. GCC keeps the
- * basis in stack slots and reloads it per set. The same sums as the C below (PIL: bit for bit). */
+ * basis in stack slots and reloads it per set. The same sums as the C below, which the host
+ * and the RV32 image run: the PIL holds the M3 and M4F images (this kernel) and the RV32 image
+ * (the C) to the host bit for bit. */
 void ctl_dots6(const ctl_prep_t *p, const int32_t basis[6], int32_t sum30[6]);
 #define DOT_SET(off)                                                                             \
     "ldrd r12, lr, [r0, #" #off "]\n\t"                                                           \

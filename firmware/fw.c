@@ -33,10 +33,15 @@ SAME_OFFSET(ctl_out_t, dy_rad_s, y_rad, fw_telemetry_t, dy_rad_s, y_rad);
 /* The estimate and the outputs into the telemetry. On Thumb-2 (M3, M4F) as blocks of words
  * through LDM / STM: the estimate's nine words (stance_leg, theta1..3, dtheta1..3, s, swaps)
  * in two pairs with write-back (4 + 5 words, 4 instructions instead of 9 loads and 9 stores
- * at fw-relative offsets; GCC does not form them itself), the outputs' four words y, dy in
- * one pair: the fields are declared in the same order in fw_est_t / fw_telemetry_t and
- * ctl_out_t (asserted above), and the asm's memory operands tell the compiler exactly what
- * is read and written. Elsewhere (host, RV32) field by field; the same values. */
+ * at fw-relative offsets; GCC does not form them itself, neither from these copies nor from a
+ * __builtin_memcpy of the block), the outputs' four words y, dy in one pair. What it buys:
+ * 14 instructions on the worst WALK tick and 18 on the mean one (M4F 775 / 753.0 with it,
+ * 789 / 771.0 field by field; M3 908 / 885.8 and 922 / 902.8; `make bench`), more than half
+ * of the headroom under the 800-instruction goal. What it costs: the fields keep the same
+ * order in fw_est_t / fw_telemetry_t and ctl_out_t; the SAME_OFFSET assertions above check
+ * that at compile time (a reordering stops the build, naming the field), the asm's memory
+ * operands tell the compiler exactly what is read and written, and the PIL compares the
+ * telemetry's torques with the host's. Elsewhere (host, RV32) field by field; the same values. */
 #if defined(__GNUC__) && defined(__thumb2__)
 typedef struct {
     int32_t w[4];

@@ -16,11 +16,13 @@
  * Rounding error: 1/2 LSB of the result format (2^-32 of the product's scale).
  * Formats: a in Q.fa, b in Q.fb gives Q.(fa + fb - 32).
  * On Armv7E-M (Cortex-M4F: __ARM_FEATURE_DSP) each is one instruction (SMMULR, SMMLAR,
- * SMMLSR compute exactly these); elsewhere (Cortex-M3, RV32, the host) the C below, which
- * gives the same values bit for bit (host tests compare both definitions; the PIL compares
- * the images with the host). GCC emits SMULL + ADD (lsr #31) for fx_mulhr from the C.
+ * SMMLSR compute exactly these); elsewhere (Cortex-M3, RV32, the host) the C below. Both
+ * forms run on a target: the M4F images the asm, the M3 and RV32 images the C, and the PIL
+ * (tests/check_pil.sh, check_mcu_rv32.sh) holds each image to the host's C bit for bit;
+ * tests/test_fx.c checks the C against the definitions above. GCC emits SMULL + ADD (lsr #31)
+ * for fx_mulhr from the C.
  */
-#if defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_FEATURE_DSP) && !defined(FX_MULH_C)
+#if defined(__GNUC__) && defined(__thumb2__) && defined(__ARM_FEATURE_DSP)
 #define FX_MULH_ASM 1
 static inline int32_t fx_mulhr(int32_t a, int32_t b)
 {

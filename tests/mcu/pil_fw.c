@@ -1,4 +1,4 @@
-/* pil_fw.c - MCU PIL image: a recorded walk replayed through fw_init + fw_step, every torque and the final telemetry compared bit for bit */
+/* pil_fw.c - MCU PIL image: a recorded walk replayed through fw_init + fw_step, every torque and the final telemetry compared bit for bit, the telemetry's copies of the estimate and the law's outputs checked every WALK tick */
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
@@ -34,6 +34,23 @@ static void report(uint32_t k, const q9_22_t got[2], int32_t st, const pil_fw_ve
     semihost_puts(" ");
     semihost_put_i32(v->torque_nm[1]);
     semihost_puts("\n");
+}
+
+/* The telemetry's copies of the estimate and of the law's outputs (fw.c: blocks of words, LDM /
+ * STM on Thumb-2) on a WALK tick, field by field against the estimate and the law run once more
+ * on it (ctl_law_fast is a pure function of the preparation and the state). 1: a copy differs. */
+static uint32_t check_copies(void)
+{
+    const fw_est_t *e = &g_fw.est;
+    const fw_telemetry_t *t = &g_fw.tel;
+    uint32_t bad = t->stance_leg != e->stance_leg || t->s != e->s || t->stance_swaps != e->swaps;
+    for (int i = 0; i < 3; i++) bad |= t->q_rad[i] != e->q_rad[i] || t->dq_rad_s[i] != e->dq_rad_s[i];
+    ctl_trig_t tr;
+    ctl_trig(e->q_rad, &tr);
+    ctl_out_t o;
+    (void)ctl_law_fast(&g_fw.prep, &e->x, &tr, &o);
+    for (int k = 0; k < 2; k++) bad |= t->y_rad[k] != o.y_rad[k] || t->dy_rad_s[k] != o.dy_rad_s[k];
+    return bad | (t->det_lglfh != o.det_lglfh);
 }
 
 static uint32_t check_final(void)
@@ -85,6 +102,13 @@ int main(void)
         if (tau[HAL_LEG_A] != v->torque_nm[0] || tau[HAL_LEG_B] != v->torque_nm[1]) {
             if (mismatches < PIL_MAX_REPORTS)
                 report(k, tau, (int32_t)st, v);
+            mismatches++;
+        } else if (st == FW_STATE_WALK && check_copies() != 0u) {
+            if (mismatches < PIL_MAX_REPORTS) {
+                semihost_puts("pil fw: MISMATCH at vector ");
+                semihost_put_u32(k);
+                semihost_puts(": the telemetry's copy of the estimate or the outputs\n");
+            }
             mismatches++;
         }
     }
