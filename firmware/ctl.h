@@ -11,7 +11,11 @@
 #include "gait.h"
 
 /*
- * docs/controller.md is the math; host_sim/ref_ctl.c computes the same in double.
+ * docs/controller.md is the math. Two fixed-point implementations: the readable law
+ * (ctl_hzd.c: ctl_hzd_ref, ctl_ctc_ref), one formula a step through the model's own pieces,
+ * is the specification; the fast law (ctl_fast.c: ctl_law_fast on a ctl_prep_t) is what
+ * fw_step runs, and tests/test_ctl_ref.c holds it to the readable one within a derived LSB
+ * bound. host_sim/ref_ctl.c computes the same in double.
  * Formats: q, y in Q2.29 rad; rates in Q5.26; accelerations, v, Lf^2 h in Q8.23;
  * Lg Lf h in Q7.24; det Lg Lf h in Q5.26; u in Q9.22 N m; phase s in Q1.30.
  * No floating point; constant loop bounds; every result saturates.
@@ -46,7 +50,7 @@ typedef struct {
 typedef enum {
     CTL_OK = 0,
     CTL_ESINGULAR = -2, /* |det Lg Lf h| < CTL_DET_MIN; u set to 0 */
-    CTL_ENUMERIC = -3   /* a model intermediate beyond its format; u and (ctl_law_fast) every output 0 */
+    CTL_ENUMERIC = -3   /* a model intermediate beyond its format; every output 0 but s */
 } ctl_err_t;
 
 #define CTL_DET_MIN_Q5_26 FX_Q5_26(0.1)
@@ -102,7 +106,8 @@ int32_t ctl_div_round_sat(int64_t num, int64_t den);
 
 /* ---- the fast fused law (ctl_fast.c): what fw_step runs every tick ---- */
 
-/* Everything of gait, model and gains the law needs, precomputed once (ctl_prepare) so a
+/* Everything of gait, model and gains the law needs, precomputed once (ctl_prepare_hzd /
+ * ctl_prepare_ctc, ctl_prep.c) so a
  * tick does no per-gait arithmetic: the Bezier weights already differenced and scaled by
  * s' (so the sums give b_k, h_k = -b_k' s' and -b_k'' s'^2 directly). */
 typedef struct {
@@ -142,7 +147,7 @@ typedef struct {
 
 /* every Bezier weight set's weights lie within CTL_MID_SPAN (2^30 LSB: 2 rad, 16 rad/s,
  * 256 rad/s^2) of its middle one (w_3 of degree 6) and within +-(2^31 - 2^10), else
- * ctl_prepare marks the preparation bad: the dot kernel's sums are then high words that cannot
+ * the preparation is marked bad: the dot kernel's sums are then high words that cannot
  * overflow (ctl_fast.c) */
 #define CTL_MID_SPAN ((int32_t)1 << 30)
 #define CTL_MID 3 /* the weight each set is stored relative to: w_3 of degree 6 */
@@ -189,8 +194,10 @@ static inline ctl_state_t ctl_state(const q2_29_t q_rad[3], const q5_26_t dq_rad
  * D^-1 bias share the cofactors, one reciprocal of det D and one of det Lg Lf h (normalised
  * 32-bit divide plus a Newton step, relative error < 7e-9), the Bezier basis shared by both
  * outputs. x->s is the phase ctl_phase(gait, x->q_rad[0]) (the estimator's fw_est_t.s: the
- * same value). Same outputs and error codes as ctl_hzd_ref / ctl_ctc_ref, within the bounds
- * of tests/test_ctl_ref.c. */
+ * same value). The outputs of ctl_hzd_ref / ctl_ctc_ref within the bound of
+ * tests/test_ctl_ref.c, and their error codes; CTL_ENUMERIC also where an intermediate of
+ * this law's own formats does not fit (the range tests of ctl_fast.c: a prepared constant,
+ * y, G + C dq, det D, g = h -+ e, det Lg Lf h). */
 ctl_err_t ctl_law_fast(const ctl_prep_t *prep, const ctl_state_t *x, const ctl_trig_t *trig, ctl_out_t *out);
 
 /* The fast law stateless (tests, host tools): ctl_prepare_hzd / _ctc, ctl_trig and ctl_phase

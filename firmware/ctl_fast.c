@@ -1,12 +1,17 @@
-/* ctl_fast.c - the HZD / CTC law fused into one pass for the microcontroller: shared trig, cofactors, reciprocals, Bezier basis */
+/* ctl_fast.c - the fast law fw_step runs: HZD / CTC fused into one pass (shared trig, cofactors, reciprocals, Bezier basis), held to the readable law of ctl_hzd.c */
 /* SPDX-License-Identifier: MIT */
 #include "ctl.h"
 
 #include <stddef.h>
 
 /*
- * The same law as ctl_hzd.c (docs/controller.md), arranged so that a tick costs a few
- * hundred instructions on a Cortex-M:
+ * The law of docs/controller.md that ctl_hzd.c writes out step by step (the specification:
+ * tests/test_ctl_ref.c holds this one to it within a derived bound), arranged so that a tick
+ * costs a few hundred instructions on a Cortex-M. ctl_law_fast runs six static inline stages
+ * in order: outputs (y, dy, h, the curvature coefficient), bias (C dq + G), solve_d (x1 of
+ * D x = b for B e1, B e2 and the bias), decoupling (Lg Lf h and its determinant), commands
+ * (Lf^2 h, v, w) and torques (u); a stage that finds an intermediate beyond its format ends
+ * the evaluation (numeric). The arrangement:
  *  - trig: sin/cos of theta1..3 once (fx_sincos3_q2_29: the core inlined, no calls);
  *    those of theta1 - theta2, theta1 - theta3 by the difference identities (one
  *    multiply-add each).
@@ -17,7 +22,7 @@
  *    so Lg Lf h = H D^-1 B needs only n(B e1) = -ef - k3, n(B e2) = -k2 - k3, and
  *    H D^-1 bias only n(bias): three numerators sharing k2, k3 and one 1 / det D.
  *  - 1 / det D and 1 / det Lg Lf h: ctl_recip (normalise, one 32/32 UDIV, one Newton step).
- *  - Bezier: ctl_prepare (ctl_prep.c) elevates the gait to degree 6 (the same polynomials), differences
+ *  - Bezier: the preparation (ctl_prep.c) elevates the gait to degree 6 (the same polynomials), differences
  *    and scales the weights once and elevates the derivative weights to degree 6 too; each
  *    set is stored minus its middle weight w_3, so with sum_i B_i = 1 the middle basis value
  *    is not needed: a tick computes six Bernstein basis values of degree 6 (B_0..B_2,
@@ -25,8 +30,10 @@
  *    and b, h = -b' s', -b'' s'^2 are six-term dot products, each started from its set's
  *    offset (ctl_prep_t).
  *  - the phase s comes from the caller (the estimator computes it anyway); model and gain
- *    constants come negated / scaled / with the rounding half folded in (ctl_prepare), so
- *    that most terms are one load and one multiply-accumulate.
+ *    constants come negated / scaled / with the rounding half folded in (ctl_prep.c), so
+ *    that most terms are one load and one multiply-accumulate; the law (HZD or CTC) is the
+ *    preparation's too (its Coriolis coefficients, zero for CTC), so a tick does not branch
+ *    on it.
  * Rounding: products are rounded to nearest by adding half and shifting, or at 2^32 by
  * fx_mulh.h's high-word products (ties toward +inf, documented exception to fx.h's
  * ties-away rule; ties are exact binary halves and never matter to the bounds). Every sum is
@@ -108,10 +115,10 @@ static inline void basis6(q1_30_t s, int32_t B[6])
 /* The six Bezier sums of a tick: the high word of acc[m] = off + sum_{i != 3} w[i] B_i for the
  * weight sets in memory order m = (w0 k0, w0 k1, w1 k0, w1 k1, w2 k0, w2 k1), with the weights
  * and the basis both doubled (w = 2 (alpha_i - c), B = 2 B_i) and off = c 2^32 + 2^31 (the
- * set's offset c = alpha_3 and the rounding half: ctl_prepare), so hi(acc) = c +
+ * set's offset c = alpha_3 and the rounding half: ctl_prep.c), so hi(acc) = c +
  * round(sum_i (alpha_i - c) B_i / 2^30), half up: the same value as (c 2^30 + 2^29 +
  * sum (alpha_i - c) B_i) >> 30. R = max |alpha_i - c| < 2^30 and |c| + R <= 2^31 - 2^10
- * (ctl_prepare), sum B_i <= 2^30 + 2^7: |acc| <= |c| 2^32 + 4 R (2^30 + 2^7) + 2^31 < 2^63. */
+ * (ctl_prep.c), sum B_i <= 2^30 + 2^7: |acc| <= |c| 2^32 + 4 R (2^30 + 2^7) + 2^31 < 2^63. */
 #define DOT_OFF_BYTES 144 /* offsetof(ctl_prep_t, off_hw), w0_rad at 0: asserted below */
 _Static_assert(offsetof(ctl_prep_t, w0_rad) == 0 && offsetof(ctl_prep_t, off_hw) == DOT_OFF_BYTES, "dot kernel layout");
 _Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 48 &&
@@ -220,7 +227,7 @@ static void __attribute__((noinline)) ends(const ctl_prep_t *p, q1_30_t s, int32
 /* Stage 1, the outputs: y, dy, h and c = -b'' s'^2 (Q9.22, the curvature coefficient: Lf^2
  * h's term c dtheta1^2) of both outputs at the phase s (the estimator's, fw_est: the same
  * value as ctl_phase). b, h = -b' s' and -b'' s'^2 are all three dot products with the
- * degree-6 basis (ctl_prepare elevated the derivative weights to degree 6). False: y does
+ * degree-6 basis (ctl_prep.c elevated the derivative weights to degree 6). False: y does
  * not fit Q2.29 (a numeric fault). */
 static inline bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], const q5_26_t dq[3], ctl_out_t *out,
                            int32_t c[2])
@@ -255,13 +262,13 @@ static inline bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], c
  * saturated once; C dq from the preparation's coefficients (ctl_prep_t cdq12, cdq13: 0 for
  * CTC, so C dq = 0 exactly and the bias is G). G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 rounded at
  * 2^32 to Q.20 (fx_mulhr; |.| < 2^29), then x 4 (exact) into Q9.22: 1/2 LSB of Q.20 =
- * 4.8e-7 N m per entry (negated constants from ctl_prepare). False: an entry or a row beyond
+ * 4.8e-7 N m per entry (negated constants from ctl_prep.c). False: an entry or a row beyond
  * +-512 N m (a numeric fault). */
 static inline bool bias(const ctl_prep_t *p, const ctl_trig_t *t, const ctl_diff_t *td, const q5_26_t dq[3],
                         int32_t b[3])
 {
     const model_fx_params_t *m = &p->model;
-    /* x 4 in 32 bits: |g c| <= 2^31 - 4 (ctl_prepare, CTL_G_MAX) keeps |round(g s / 2^32)| x 4
+    /* x 4 in 32 bits: |g c| <= 2^31 - 4 (ctl_prep.c, CTL_G_MAX) keeps |round(g s / 2^32)| x 4
      * inside int32 */
     int32_t b1 = (int32_t)((uint32_t)fx_mulhr(p->ng1c, t->sin_q[0]) * 4u);
     int32_t b2 = (int32_t)((uint32_t)fx_mulhr(m->g2c, t->sin_q[1]) * 4u);
@@ -320,7 +327,7 @@ static inline bool solve_d(const ctl_prep_t *p, const ctl_diff_t *td, const int3
     const model_fx_params_t *mp = &p->model;
     /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3), Q.20: c^2 from the Q2.28 cosines x 4 (Q.30,
      * exact; |.| <= 2^30 + 12): Q.60 -> Q.28 (fx_mulhr, 1/2 LSB); -p (Q7.24) x c^2 (Q.28) =
-     * Q.52 -> Q.20, accumulated on p0 in Q.20 (ctl_prepare; each term < 2^27: no wrap).
+     * Q.52 -> Q.20, accumulated on p0 in Q.20 (ctl_prep.c; each term < 2^27: no wrap).
      * For any q det lies in [p0 - p12 - p13, p0] (default model: [50.8, 97.7]). */
     const int32_t c12x = td->c12 * 4, c13x = td->c13 * 4; /* Q.30 */
     const int32_t c12sq = fx_mulhr(c12x, c12x), c13sq = fx_mulhr(c13x, c13x);
@@ -413,7 +420,7 @@ static q8_23_t lf2h_wide(int32_t c, int32_t dq0, q5_26_t g, q8_23_t x1, q4_27_t 
 
 /* Output k's v = -Kp y - Kd dy and w = v - Lf^2 h (returned), Q8.23, saturating quietly:
  * Q16.15 x Q2.29 = Q.44; 8 Kd (Q16.15) x Q5.26 = Q.44; < 2^61 each; -Kp and -8 Kd from
- * ctl_prepare. */
+ * ctl_prep.c. */
 static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_t lf2h, int *clipped)
 {
     out->lf2h_rad_s2[k] = lf2h;

@@ -1,4 +1,4 @@
-/* ctl_prep.c - the fast law's preparation (ctl_prepare): the gait elevated to degree 6, differenced and scaled, model and gain constants in the form a tick uses them */
+/* ctl_prep.c - the fast law's preparation (ctl_prepare_hzd / ctl_prepare_ctc): the gait elevated to degree 6, differenced and scaled, model and gain constants in the form a tick uses them, the law's Coriolis coefficients */
 /* SPDX-License-Identifier: MIT */
 #include "ctl.h"
 #include "ctl_fast_ops.h"
@@ -26,7 +26,7 @@ static void elevate(int64_t a[GAIT_MAX_DEGREE + 1], int32_t m)
     }
 }
 
-/* sat() out of line, for the prep-time code (keeps ctl_prepare small; not per tick) */
+/* sat() out of line, for the prep-time code (keeps the preparation small; not per tick) */
 static int32_t __attribute__((noinline)) psat(int64_t x, int *bad) { return sat(x, bad); }
 
 /* everything but the Coriolis coefficients (left 0: the CTC law) */
