@@ -206,7 +206,7 @@ static void test_phase_is_zero_one_at_the_ends_and_clamped(void **state)
 }
 
 /*
- * The fused law's Bezier (ctl_prepare: gait elevated to degree 6, derivative weights
+ * The fused law's Bezier (ctl_prepare_hzd / _ctc: gait elevated to degree 6, derivative weights
  * differenced, scaled by s', s'^2 and elevated to degree 6, each weight set stored minus
  * its middle weight c; ctl_law_fast: all but B_3 of the degree-6 Bernstein basis from 12
  * rounded products and three six-term dot products per output) against the double Bernstein
