@@ -134,6 +134,25 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait);
  * mid-walk); nothing changes on an error. */
 fw_err_t fw_set_model_params(fw_t *fw, const model_fx_params_t *params);
 
+/* The check fw_set_model_params refused parameters on (FW_MCHK_OK: none). */
+typedef enum {
+    FW_MCHK_OK = 0,
+    FW_MCHK_NULL,     /* fw or params NULL (FW_ENULL) */
+    FW_MCHK_STATE,    /* the firmware is in WALK (FW_ESTATE) */
+    FW_MCHK_INERTIA,  /* d11, d12c, d13c, d22 or d33 <= 0 */
+    FW_MCHK_GRAVITY,  /* g1c, g2c or g3c <= 0 */
+    FW_MCHK_DET,      /* p0, p12 or p13 <= 0, or p0 <= p12 + p13 (det D not > 0 at c12 = c13 = 1) */
+    FW_MCHK_CONSIST,  /* inv_d22, inv_d33, r12 or r13 not consistent with d22, d33, d12c, d13c (0.1 %) */
+    FW_MCHK_G_RANGE,  /* g1c, g2c or g3c above CTL_G_MAX (the fast law's G x 4 in 32 bits, ctl.h) */
+    FW_MCHK_LAW       /* another constant beyond the fast law's formats (ctl_prepare, ctl.h) */
+} fw_model_check_t;
+
+/* fw_set_model_params, and *failed (NULL allowed) = the check that refused (FW_MCHK_OK on
+ * FW_OK). The same checks in the same order; host tools use it to say which limit was hit. */
+fw_err_t fw_set_model_params_check(fw_t *fw, const model_fx_params_t *params, fw_model_check_t *failed);
+/* Text for a check ("the gravity terms g1c, g2c, g3c must be > 0", ...; never NULL). */
+const char *fw_model_check_text(fw_model_check_t c);
+
 /*
  * One control step: sensors in, torques out (N m, indexed by HAL_LEG_*). Pure and
  * deterministic: uses only its arguments and fw, never calls the HAL (so recorded

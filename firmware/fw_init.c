@@ -97,26 +97,57 @@ static bool product_matches(int32_t a, unsigned fa, int32_t b, unsigned fb, int3
     return (d < 0 ? -d : d) * 1000 <= (int64_t)c;
 }
 
-fw_err_t fw_set_model_params(fw_t *fw, const model_fx_params_t *m)
+/* *failed = c (when failed is not NULL); returns e */
+static fw_err_t refuse(fw_model_check_t *failed, fw_model_check_t c, fw_err_t e)
 {
-    if (fw == NULL || m == NULL) return FW_ENULL;
-    if (fw->tel.state == FW_STATE_WALK) return FW_ESTATE;
-    if (m->d11 <= 0 || m->d12c <= 0 || m->d13c <= 0 || m->d22 <= 0 || m->d33 <= 0) return FW_EMODEL;
-    if (m->g1c <= 0 || m->g2c <= 0 || m->g3c <= 0) return FW_EMODEL;
+    if (failed != NULL) *failed = c;
+    return e;
+}
+
+fw_err_t fw_set_model_params_check(fw_t *fw, const model_fx_params_t *m, fw_model_check_t *failed)
+{
+    if (fw == NULL || m == NULL) return refuse(failed, FW_MCHK_NULL, FW_ENULL);
+    if (fw->tel.state == FW_STATE_WALK) return refuse(failed, FW_MCHK_STATE, FW_ESTATE);
+    if (m->d11 <= 0 || m->d12c <= 0 || m->d13c <= 0 || m->d22 <= 0 || m->d33 <= 0)
+        return refuse(failed, FW_MCHK_INERTIA, FW_EMODEL);
+    if (m->g1c <= 0 || m->g2c <= 0 || m->g3c <= 0) return refuse(failed, FW_MCHK_GRAVITY, FW_EMODEL);
     if (m->p0 <= 0 || m->p12 <= 0 || m->p13 <= 0 || (int64_t)m->p0 <= (int64_t)m->p12 + (int64_t)m->p13)
-        return FW_EMODEL; /* det D = p0 - p12 c12^2 - p13 c13^2 > 0 at c12 = c13 = 1 */
+        return refuse(failed, FW_MCHK_DET, FW_EMODEL); /* det D = p0 - p12 c12^2 - p13 c13^2 > 0 at c12 = c13 = 1 */
     if (!product_matches(m->inv_d22, 27u, m->d22, 25u, FX_ONE_Q1_30, 30u) ||
         !product_matches(m->inv_d33, 27u, m->d33, 25u, FX_ONE_Q1_30, 30u) ||
         !product_matches(m->r12, 27u, m->d22, 25u, m->d12c, 25u) ||
         !product_matches(m->r13, 27u, m->d33, 25u, m->d13c, 25u))
-        return FW_EMODEL;
+        return refuse(failed, FW_MCHK_CONSIST, FW_EMODEL);
     const model_fx_params_t old = fw->model;
     fw->model = *m;
     ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep); /* the law's constants come from the model */
     if (fw->prep.bad) { /* a constant beyond the fast law's formats (ctl.h): keep the old model */
         fw->model = old;
         ctl_prepare(&fw->gait, &fw->model, &fw->gains, &fw->prep);
-        return FW_EMODEL;
+        /* which of ctl_prepare's limits: its gravity bound, else another of its formats */
+        const bool g_big = m->g1c > CTL_G_MAX || m->g2c > CTL_G_MAX || m->g3c > CTL_G_MAX;
+        return refuse(failed, g_big ? FW_MCHK_G_RANGE : FW_MCHK_LAW, FW_EMODEL);
     }
-    return FW_OK;
+    return refuse(failed, FW_MCHK_OK, FW_OK);
+}
+
+fw_err_t fw_set_model_params(fw_t *fw, const model_fx_params_t *m) { return fw_set_model_params_check(fw, m, NULL); }
+
+const char *fw_model_check_text(fw_model_check_t c)
+{
+    switch (c) {
+    case FW_MCHK_OK: return "accepted";
+    case FW_MCHK_NULL: return "a NULL argument";
+    case FW_MCHK_STATE: return "not while walking (state WALK)";
+    case FW_MCHK_INERTIA: return "the inertia constants d11, d12c, d13c, d22, d33 must be > 0";
+    case FW_MCHK_GRAVITY: return "the gravity terms g1c, g2c, g3c must be > 0";
+    case FW_MCHK_DET: return "det D must be > 0 in its worst configuration: p0 > p12 + p13 (and each > 0)";
+    case FW_MCHK_CONSIST:
+        return "inv_d22, inv_d33, r12, r13 must match 1/d22, 1/d33, d12c/d22, d13c/d33 within 0.1 %";
+    case FW_MCHK_G_RANGE:
+        return "the gravity terms g1c, g2c, g3c must stay at or below CTL_G_MAX = 511.999999 N m (the fast law's "
+               "G x 4 in 32 bits)";
+    case FW_MCHK_LAW: return "a constant lies beyond the fast law's formats (ctl_prepare, firmware/ctl.h)";
+    }
+    return "unknown check";
 }

@@ -136,6 +136,29 @@ static int parse_params(model_params_t *p, const char *list)
     return 0;
 }
 
+static int fx_accepts(const model_params_t *p, void *ctx)
+{
+    model_fx_params_t fx;
+    (void)ctx;
+    return model_fx_params_from(p, &fx) == MODEL_FX_OK;
+}
+
+/* The values each parameter may take in the fixed-point formats, the others as given. */
+static void fixed_ranges(const model_params_t *p)
+{
+    fprintf(stderr, "biped-model: --fixed: the fixed-point model takes, one parameter at a time (the others as given):");
+    for (int k = 0; k < MODEL_NPARAMS; k++) {
+        double lo, hi;
+        const model_param_t pk = (model_param_t)k;
+        const char *sep = k ? "," : "", *name = model_param_name(pk), *unit = model_param_unit(pk);
+        if (model_param_range(p, pk, fx_accepts, NULL, &lo, &hi) != 0) fprintf(stderr, "%s no %s", sep, name);
+        else if (lo <= MODEL_PARAM_RANGE_LO) fprintf(stderr, "%s %s up to %.6g %s", sep, name, hi, unit);
+        else if (hi >= MODEL_PARAM_RANGE_HI) fprintf(stderr, "%s %s from %.6g %s", sep, name, lo, unit);
+        else fprintf(stderr, "%s %s in [%.6g, %.6g] %s", sep, name, lo, hi, unit);
+    }
+    fputc('\n', stderr);
+}
+
 /* Returns 0 to run, 1 for --help printed, -1 for a usage error (message printed). */
 static int parse_args(int argc, char **argv, options_t *o)
 {
@@ -182,9 +205,11 @@ static int parse_args(int argc, char **argv, options_t *o)
         return -1;
     }
     if (o->fixed) {
-        const model_fx_err_t e = model_fx_params_from(&o->params, &o->fx_params);
+        char why[200];
+        const model_fx_err_t e = model_fx_params_explain(&o->params, &o->fx_params, why, sizeof why);
         if (e != MODEL_FX_OK) {
-            fprintf(stderr, "biped-model: --fixed: %s\n", fx_strerror(e));
+            fprintf(stderr, "biped-model: --fixed: %s: %s\n", fx_strerror(e), why);
+            fixed_ranges(&o->params);
             return -1;
         }
     }

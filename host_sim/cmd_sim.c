@@ -1,5 +1,6 @@
 /* cmd_sim.c - biped-sim: the fixed-point firmware walks the biped in the lockstep host simulator; per-step table, CSV log */
 /* SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,7 +30,9 @@ static const char USAGE[] =
     "                    ground in front; theta: theta1 reaches theta1d (the foot may pass below\n"
     "                    the ground; the simulated contact switch then closes only at that impact)\n"
     "  --theta1d RAD     theta rule threshold (default: the gait's theta1_minus; book: pi/8)\n"
-    "  --g G             gravity m/s^2 for the plant and the firmware's model (default 9.81)\n"
+    "  --g G             gravity m/s^2 for the plant and the firmware's model (default 9.81), in\n"
+    "                    [0.1, 15.75]: above 15.7538 the firmware's gravity term g1c = g (2 MH +\n"
+    "                    3 m + 2 MT) r / 2 leaves Q9.22 (< 512 N m)\n"
     "  --dt H            RK4 step in s (default 1e-4)\n"
     "  --adaptive        Dormand-Prince 5(4) instead of RK4 (--rtol, --atol; default 1e-10, 1e-12)\n"
     "  --tick US         control period in us (default 1000)\n"
@@ -43,6 +46,9 @@ static const char USAGE[] =
     "                    tick 1 and walks from tick 2. can implies --tick-sync free (the wire is\n"
     "                    lockstep with whole ticks; --tick-sync contact with it is an error) and\n"
     "                    allows no --noise and only deadline injections\n"
+    "";
+
+static const char USAGE_MORE[] =
     "  --clearance C     phase (default): the clearance column as described below; plant: the\n"
     "                    plant's own figure (outside the graze zone), as biped-drives prints it\n"
     "  --orbit-grid N    intervals of the zero-dynamics analysis that finds the initial orbit's\n"
@@ -106,6 +112,37 @@ static int flag(const char *a, opts_t *o)
     return 1;
 }
 
+/* --g: a number from G_MIN up to the largest g the firmware's model formats take with the
+ * other parameters (sim_walk_model_range; 15.75 with the defaults), rounded down to 4
+ * significant digits; a refusal names the limit hit 0.01 % above the edge. 0 or 2. */
+#define G_MIN_M_S2 0.1
+static int option_g(const char *a, const char *val, opts_t *o, double *out)
+{
+    model_params_t p = o->w.sim.plant.model;
+    double lo = 0.0, hi = 0.0;
+    char reason[360] = "the firmware takes no g";
+    if (sim_walk_model_range(&o->w, &p, MODEL_PARAM_G, &lo, &hi) == 0) {
+        p.g_m_s2 = hi * (1.0 + 1e-4); /* just beyond the edge: the limit hit there */
+        char why[280];
+        if (sim_walk_model_check(&p, &o->w.fw, &o->w.gait, why, sizeof why) != 0)
+            snprintf(reason, sizeof reason, "above %.6g m/s^2 %s", hi, why);
+        else
+            snprintf(reason, sizeof reason, "the firmware's model formats take g up to %.6g m/s^2", hi);
+        const double e = pow(10.0, floor(log10(hi)) - 3.0);
+        hi = floor(hi / e) * e; /* 4 significant digits, never above the edge */
+    }
+    lo = fmax(lo, G_MIN_M_S2);
+    char want[440];
+    snprintf(want, sizeof want, "a number in [%g, %g] (%s)", lo, hi, reason);
+    char *end = NULL;
+    errno = 0;
+    const double v = val != NULL ? strtod(val, &end) : (double)NAN;
+    if (val == NULL || errno != 0 || end == val || *end != '\0' || !(v >= lo && v <= hi))
+        return optval_bad(PROG, a, val, want);
+    *out = v;
+    return 0;
+}
+
 /* One option with its value. Returns 0, 2 (bad), or 3 (unknown option). */
 static int option(const char *a, const char *val, opts_t *o)
 {
@@ -134,7 +171,7 @@ static int option(const char *a, const char *val, opts_t *o)
     } else if (strcmp(a, "--theta1d") == 0) {
         if ((rc = optval_num(PROG, a, val, 0.01, 1.5, &v)) == 0) s->plant.theta1d_rad = v, o->theta1d_given = true;
     } else if (strcmp(a, "--g") == 0) {
-        if ((rc = optval_num(PROG, a, val, 0.1, 100, &v)) == 0) o->g_m_s2 = v;
+        if ((rc = option_g(a, val, o, &v)) == 0) o->g_m_s2 = v;
     } else if (strcmp(a, "--dt") == 0) {
         if ((rc = optval_num(PROG, a, val, 1e-7, 1e-2, &v)) == 0) s->plant.h_s = v;
     } else if (strcmp(a, "--rtol") == 0) {
@@ -186,6 +223,7 @@ static int parse(int argc, char **argv, opts_t *o)
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             fputs(USAGE, stdout);
+            fputs(USAGE_MORE, stdout);
             fputs(USAGE2, stdout);
             return 1;
         }

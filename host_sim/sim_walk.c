@@ -96,6 +96,51 @@ static void timed_tick(sim_walk_t *w)
     w->ticks++;
 }
 
+/* The firmware's model parameters from p: the host conversion, then fw_set_model_params.
+ * 0, or -1 with the limit hit in err. */
+static int set_model(fw_t *fw, const model_params_t *p, char *err, size_t errlen)
+{
+    model_fx_params_t mp;
+    char why[200];
+    if (model_fx_params_explain(p, &mp, why, sizeof why) != MODEL_FX_OK) {
+        snprintf(err, errlen, "the model parameters cannot be represented in the firmware's formats: %s", why);
+        return -1;
+    }
+    fw_model_check_t c = FW_MCHK_OK;
+    fw_err_t fe = fw_set_model_params_check(fw, &mp, &c);
+    if (fe != FW_OK) {
+        snprintf(err, errlen, "fw_set_model_params refused the model parameters: %s", fw_model_check_text(c));
+        return -1;
+    }
+    return 0;
+}
+
+int sim_walk_model_check(const model_params_t *p, const fw_config_t *cfg, const gait_fx_t *gait, char *why,
+                         size_t whylen)
+{
+    static fw_t fw; /* large; host only, one caller at a time */
+    fw_err_t fe = fw_init(&fw, cfg, gait);
+    if (fe != FW_OK) {
+        snprintf(why, whylen, "fw_init: %s", fw_strerror(fe));
+        return -1;
+    }
+    return set_model(&fw, p, why, whylen);
+}
+
+static int model_accept(const model_params_t *p, void *ctx)
+{
+    const sim_walk_cfg_t *c = ctx;
+    char why[300];
+    return sim_walk_model_check(p, &c->fw, &c->gait, why, sizeof why) == 0;
+}
+
+int sim_walk_model_range(const sim_walk_cfg_t *cfg, const model_params_t *p, model_param_t k, double *lo, double *hi)
+{
+    sim_walk_cfg_t c = *cfg;
+    c.fw.tick_us = cfg->tick_us;
+    return model_param_range(p, k, model_accept, &c, lo, hi);
+}
+
 int sim_walk_start(sim_walk_t *w, const sim_walk_cfg_t *cfg, char *err, size_t errlen)
 {
     memset(w, 0, sizeof *w);
@@ -121,17 +166,7 @@ int sim_walk_start(sim_walk_t *w, const sim_walk_cfg_t *cfg, char *err, size_t e
         snprintf(err, errlen, "fw_init: %s", fw_strerror(fe));
         return -1;
     }
-    if (cfg->fw_model_set) {
-        model_fx_params_t mp;
-        if (model_fx_params_from(&cfg->fw_model, &mp) != MODEL_FX_OK) {
-            snprintf(err, errlen, "the model parameters cannot be represented in the firmware's formats");
-            return -1;
-        }
-        if ((fe = fw_set_model_params(&w->fw, &mp)) != FW_OK) {
-            snprintf(err, errlen, "fw_set_model_params: %s", fw_strerror(fe));
-            return -1;
-        }
-    }
+    if (cfg->fw_model_set && set_model(&w->fw, &cfg->fw_model, err, errlen) != 0) return -1;
     if (cfg->sim.can_wire) return 0; /* the first readings cross the wire at tick 1 (sim_walk_tick) */
     timed_tick(w); /* tick 0: INIT -> IDLE */
     w->walk_cmd_ok = fw_command(&w->fw, FW_CMD_WALK) == FW_OK;

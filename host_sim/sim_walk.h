@@ -71,6 +71,16 @@ void sim_walk_cfg_default(sim_walk_cfg_t *c);
 int sim_inject_parse(const char *text, sim_inject_t *out);
 extern const char SIM_INJECT_KINDS[]; /* the list above, for help texts */
 
+/* Whether the firmware takes the physical parameters p as its model: the host conversion
+ * (model_fx_params_explain) and fw_set_model_params on a scratch instance (fw_init with cfg
+ * and gait). 0, or -1 with the first limit hit in why ("... the gravity term g1c = ... N m is
+ * outside Q9.22's range [-512, 512)"). */
+int sim_walk_model_check(const model_params_t *p, const fw_config_t *cfg, const gait_fx_t *gait, char *why,
+                         size_t whylen);
+/* The values of parameter k the firmware takes with the others as in p (cfg's firmware
+ * configuration and gait): model_param_range over sim_walk_model_check. 0 or -1. */
+int sim_walk_model_range(const sim_walk_cfg_t *cfg, const model_params_t *p, model_param_t k, double *lo, double *hi);
+
 /* Configure, inject, hal_init, fw_init, start-up of tick 0. Returns 0, or -1 with a
  * message in err (a bad configuration). */
 int sim_walk_start(sim_walk_t *w, const sim_walk_cfg_t *cfg, char *err, size_t errlen);

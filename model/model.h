@@ -53,6 +53,28 @@ model_err_t model_params_validate(const model_params_t *p);
 /* Human-readable text for a code ("ok", "r must be finite and > 0", ...). */
 const char *model_strerror(model_err_t e);
 
+/* The parameters by index, with the names the commands use (r l m MH MT g) and units. */
+typedef enum { MODEL_PARAM_R, MODEL_PARAM_L, MODEL_PARAM_M, MODEL_PARAM_MH, MODEL_PARAM_MT, MODEL_PARAM_G, MODEL_NPARAMS } model_param_t;
+const char *model_param_name(model_param_t k);
+const char *model_param_unit(model_param_t k);
+double *model_param_ref(model_params_t *p, model_param_t k);
+
+/*
+ * The values of parameter k that accept(params, ctx) takes (nonzero), the others as in p:
+ * the accepted interval that holds p's own value (when p's value is refused: the lowest
+ * accepted interval), searched on a logarithmic grid of 10 points per decade over
+ * [MODEL_PARAM_RANGE_LO, MODEL_PARAM_RANGE_HI] and its ends refined by bisection to 1e-12
+ * relative. *lo, *hi are accepted values (the grid's end when the interval reaches it).
+ * Returns 0, or -1 when no
+ * grid value is accepted (or on a NULL argument). For limits that are monotone in each
+ * parameter (the fixed-point formats: model_fx_params_explain) the interval is the whole
+ * accepted set.
+ */
+#define MODEL_PARAM_RANGE_LO 1e-9
+#define MODEL_PARAM_RANGE_HI 1e9
+int model_param_range(const model_params_t *p, model_param_t k, int (*accept)(const model_params_t *, void *), void *ctx,
+                      double *lo, double *hi);
+
 /* Inertia matrix D(q), eq (3). Symmetric, positive definite, D23 = 0. */
 void model_D(const model_params_t *p, const double q_rad[3], double D[3][3]);
 /* C(q, dq) dq, eq (4), without forming C. */

@@ -75,10 +75,16 @@ model_fx_err_t model_fx_qddot(const model_fx_params_t *p, const q2_29_t q_rad[3]
                               const q9_22_t u_nm[2], q8_23_t ddq_rad_s2[3]);
 
 /* ---- host only (model/model_fx_conv.c uses double; not in the firmware build) ---- */
+#include <stddef.h>
+
 #include "model.h"
 /* Fill *out from physical parameters, rounded to nearest as FX_CONST does. Returns
  * MODEL_FX_ENULL, MODEL_FX_EPARAM (model_params_validate fails, or a field or a
  * solve coefficient does not fit its format with the limits above) or OK. */
 model_fx_err_t model_fx_params_from(const model_params_t *in, model_fx_params_t *out);
+/* The same conversion; on MODEL_FX_EPARAM why (NULL allowed) names the first limit hit, e.g.
+ * "the gravity term g1c = g (2 MH + 3 m + 2 MT) r / 2 = 650 N m is outside Q9.22's range
+ * [-512, 512)", or the model_params_validate failure. why is "" on success. */
+model_fx_err_t model_fx_params_explain(const model_params_t *in, model_fx_params_t *out, char *why, size_t why_len);
 
 #endif /* MODEL_FX_H */

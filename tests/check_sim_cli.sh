@@ -34,5 +34,13 @@ check --gait "$T/bad.gait"; grep -q -- "bad.gait:4" "$T/err" || { cat "$T/err"; 
 # a gait the firmware's law cannot hold (the torso's first point 2.1 rad from its middle one): named, refused at load
 printf 'degree 3\ntheta1_plus -0.3\ntheta1_minus 0.3\nalpha_torso 2.7 0.5 0.5 0.5\nalpha_swing 0.3 0.3 -0.3 -0.3\n' > "$T/wide.gait"
 check --gait "$T/wide.gait"; grep -q -- "wide.gait: .*beyond the firmware's law" "$T/err" || { cat "$T/err"; fail "wide gait: not refused by name"; }
+# --g: the accepted range is the one the firmware's formats take (15.7538 with the default masses,
+# offered as 15.75), and the refusal names the limit above it: Q9.22's 512 N m for g1c
+grep -q "\[0.1, 15.75\]" "$T/help" || fail "--help does not give --g's range [0.1, 15.75]"
+check --g 15.76;            grep -q -- "--g: '15.76' is not a number in \[0.1, 15.75\] (above 15.7538 m/s^2 .*g1c = g (2 MH + 3 m + 2 MT) r / 2 = 512.* N m is outside Q9.22's range \[-512, 512)" "$T/err" || { cat "$T/err"; fail "--g 15.76: range or limit not named"; }
+check --g 100;              grep -q -- "--g: '100' is not a number in \[0.1, 15.75\]" "$T/err" || { cat "$T/err"; fail "--g 100"; }
+check --g 0.05;             grep -q -- "--g: '0.05' is not a number in \[0.1, 15.75\]" "$T/err" || { cat "$T/err"; fail "--g 0.05"; }
+"$BIN" --g 15.75 --steps 1 --quiet 2> "$T/err"; rc=$?
+[ $rc -ne 2 ] && ! grep -q "cannot be represented" "$T/err" || { cat "$T/err"; fail "--g 15.75 (inside the range) refused: exit $rc"; }
 check --log /nonexistent-dir/x.csv --steps 1; grep -q "/nonexistent-dir/x.csv" "$T/err" || fail "unwritable log"
 echo "ok"
