@@ -157,6 +157,7 @@ int main(int argc, char **argv)
         return 1;
     }
     summary(&g, &z, &cfg);
+    if (check && gait_zd_check_fact(&g, &z, cfg.p.g_m_s2, err, sizeof err) != 0) return fprintf(stderr, "biped-gait: %s: %s\n", check, err), 1;
     if (book || !check) {
         if (!book) fill_facts(&g, &z, cfg.p.g_m_s2);
         char comment[700];

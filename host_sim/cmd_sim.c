@@ -18,8 +18,9 @@ static const char USAGE[] =
     "The fixed-point firmware (firmware/fw.h, fw_tick at 1 kHz) walks the three-link biped in the\n"
     "lockstep host simulator (hal/sim, host_sim/plant.h); one table row per step (docs/walking.md).\n"
     "Start-up: tick 0 runs INIT -> IDLE (healthy sensors, drives on), FW_CMD_WALK, then the WALK step.\n"
-    "Initial state: the gait's periodic orbit just after an impact (its zero-dynamics fixed point\n"
-    "through the impact map; the book gait: its published pre-impact state), leg A in stance at x = 0.\n"
+    "Initial state (--start): the gait's periodic orbit just after an impact (its zero-dynamics fixed\n"
+    "point through the impact map; the book gait: its published pre-impact state), leg A in stance\n"
+    "at x = 0.\n"
     "\n"
     "  --steps N         stop after N impacts (default 20; 0 = no limit, needs --duration)\n"
     "  --duration T      stop at simulated time T s (default 10 + 5 N s; 60 with --steps 0)\n"
@@ -51,9 +52,14 @@ static const char USAGE[] =
 static const char USAGE_MORE[] =
     "  --clearance C     phase (default): the clearance column as described below; plant: the\n"
     "                    plant's own figure (outside the graze zone), as biped-drives prints it\n"
+    "  --start S         orbit (default): the zero-dynamics orbit; needs a hybrid-invariant gait\n"
+    "                    (residual <= 1e-3) and checks a gait file's dtheta1_minus fact against it\n"
+    "                    (0.1 %); fixed-point: the fixed point of the closed-loop Poincare map\n"
+    "                    (plant + ref_ctl with this controller, gains and 65 N m saturation, as\n"
+    "                    biped-stability); dtheta1=X: the constraint surface at s = 1 with\n"
+    "                    dtheta1- = X rad/s. Then the impact map\n"
     "  --orbit-grid N    intervals of the zero-dynamics analysis that finds the initial orbit's\n"
-    "                    dtheta1- (default: sim_init's 1000, or the gait file's fact;\n"
-    "                    biped-drives uses 400); not for the book gait\n"
+    "                    dtheta1- (default 1000; biped-drives uses 400); not for the book gait\n"
     "  --debounce N      firmware contact debounce in ticks (default 2, fw_config_default); a\n"
     "                    landing seen by both switches (swing closed, stance open) swaps at once\n"
     "  --perturb F       scale the initial pre-impact velocity by (1 + F), F in [-0.5, 0.5]\n"
@@ -96,6 +102,7 @@ typedef struct {
     double th1_plus_rad, th1_minus_rad; /* the gait's, for the clearance column's phase */
     uint32_t orbit_from;
     int orbit_grid; /* 0: sim_init's own */
+    sim_start_t start;
 } opts_t;
 
 static const char PROG[] = "biped-sim"; /* for the messages */
@@ -143,6 +150,25 @@ static int option_g(const char *a, const char *val, opts_t *o, double *out)
     return 0;
 }
 
+/* --start orbit | fixed-point | dtheta1=X (X in (0, 20] rad/s). 0 or 2. */
+static int option_start(const char *a, const char *val, sim_start_t *st)
+{
+    static const char WANT[] = "orbit, fixed-point or dtheta1=X with X a rate in (0, 20] rad/s";
+    if (val != NULL && strcmp(val, "orbit") == 0) st->kind = SIM_START_ORBIT;
+    else if (val != NULL && strcmp(val, "fixed-point") == 0) st->kind = SIM_START_FIXED_POINT;
+    else if (val != NULL && strncmp(val, "dtheta1=", 8) == 0) {
+        char *end = NULL;
+        errno = 0;
+        const double v = strtod(val + 8, &end);
+        if (errno != 0 || end == val + 8 || *end != '\0' || !(v > 0.0 && v <= 20.0)) return optval_bad(PROG, a, val, WANT);
+        st->kind = SIM_START_DTHETA1;
+        st->dtheta1_rad_s = v;
+    } else {
+        return optval_bad(PROG, a, val, WANT);
+    }
+    return 0;
+}
+
 /* One option with its value. Returns 0, 2 (bad), or 3 (unknown option). */
 static int option(const char *a, const char *val, opts_t *o)
 {
@@ -187,6 +213,8 @@ static int option(const char *a, const char *val, opts_t *o)
         if ((rc = optval_choice(PROG, a, val, "ideal", "can", &c)) == 0) s->can_wire = c != 0;
     } else if (strcmp(a, "--clearance") == 0) {
         if ((rc = optval_choice(PROG, a, val, "phase", "plant", &c)) == 0) o->clr_plant = c != 0;
+    } else if (strcmp(a, "--start") == 0) {
+        rc = option_start(a, val, &o->start);
     } else if (strcmp(a, "--orbit-grid") == 0) {
         if ((rc = optval_whole(PROG, a, val, 10, 100000, &v)) == 0) o->orbit_grid = (int)v;
     } else if (strcmp(a, "--debounce") == 0) {
@@ -263,20 +291,25 @@ static int setup(opts_t *o, sim_gait_t *gait)
         o->w.fw_model = pc->model;
         o->w.fw_model_set = true;
     }
-    if (o->orbit_grid > 0 && !gait->is_book) { /* the orbit rate on this grid, as the gait's fact */
-        gait_zd_t z;
-        if (gait_zd_analyse(&gait->g, &pc->model, o->orbit_grid, &z) != 0 || !z.ok) {
-            fprintf(stderr, "biped-sim: --orbit-grid %d: gait '%s' has no periodic orbit on that grid\n", o->orbit_grid,
-                    gait->label);
-            return 2;
-        }
-        gait->g.dtheta1_minus_rad_s = z.dtheta1_minus_rad_s;
-        gait->g.facts.g_m_s2 = pc->model.g_m_s2;
-    }
-    if (sim_init_state_scaled(gait, &pc->model, 1.0 + o->perturb, &o->w.sim.init, err, sizeof err) != 0) {
+    sim_start_t *st = &o->start;
+    if (o->orbit_grid > 0) st->orbit_grid = o->orbit_grid;
+    st->vel_scale = 1.0 + o->perturb;
+    st->plant = *pc; /* the fixed point of this closed loop: plant, rule, controller, saturation */
+    st->ctc = o->w.fw.controller == FW_CTL_CTC;
+    st->kp_per_s2 = ldexp((double)o->w.fw.kp_per_s2, -FX_F_Q16_15);
+    st->kd_per_s = ldexp((double)o->w.fw.kd_per_s, -FX_F_Q16_15);
+    st->u_max_nm = ldexp((double)o->w.fw.u_max_nm, -FX_F_Q9_22);
+    sim_start_info_t info;
+    if (sim_init_start(gait, &pc->model, st, &o->w.sim.init, NULL, NULL, &info, err, sizeof err) != 0) {
         fprintf(stderr, "biped-sim: initial state: %s\n", err);
         return 2;
     }
+    if (!o->quiet && st->kind == SIM_START_FIXED_POINT)
+        printf("start: the closed-loop fixed point (plant + ref_ctl, control every %g s), dtheta1- %.6f rad/s, "
+               "|P(x) - x| = %.2g after %d Newton iterations\n",
+               pc->h_s, info.dtheta1_minus_rad_s, info.fixed_point_residual, info.newton_iterations);
+    else if (!o->quiet && st->kind == SIM_START_DTHETA1)
+        printf("start: the constraint surface at s = 1 with dtheta1- %.6f rad/s\n", info.dtheta1_minus_rad_s);
     return 0;
 }
 
@@ -393,6 +426,7 @@ int main(int argc, char **argv)
     opts_t o;
     memset(&o, 0, sizeof o);
     sim_walk_cfg_default(&o.w);
+    sim_start_default(&o.start);
     o.w.sim.max_steps = 20;
     o.gait_name = "default";
     int rc = parse(argc, argv, &o);

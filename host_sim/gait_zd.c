@@ -286,3 +286,22 @@ int gait_zd_analyse(const gait_t *g, const model_params_t *p, int n, gait_zd_t *
     }
     return 0;
 }
+
+int gait_zd_check_fact(const gait_t *g, const gait_zd_t *z, double g_m_s2, char *why, size_t why_len)
+{
+    const double fact = g->dtheta1_minus_rad_s;
+    if (why != NULL && why_len > 0) why[0] = '\0';
+    if (fact == 0.0 || !(fabs(g->facts.g_m_s2 - g_m_s2) < 1e-9)) return 0;
+    if (!z->ok) {
+        snprintf(why, why_len, "the file's fact dtheta1_minus %.6g rad/s belongs to no orbit: the gait has none (%s)",
+                 fact, z->why);
+        return -1;
+    }
+    const double orbit = z->dtheta1_minus_rad_s;
+    if (fabs(fact - orbit) <= GAIT_ZD_FACT_REL_TOL * orbit) return 0;
+    snprintf(why, why_len,
+             "the file's fact dtheta1_minus %.6g rad/s is not the rate of its periodic orbit, %.6g rad/s at g = %g "
+             "(they must agree within %g %%): the facts do not belong to these coefficients",
+             fact, orbit, g_m_s2, 100.0 * GAIT_ZD_FACT_REL_TOL);
+    return -1;
+}

@@ -3,6 +3,8 @@
 #ifndef GAIT_ZD_H
 #define GAIT_ZD_H
 
+#include <stddef.h>
+
 #include "gait.h"
 #include "model.h"
 #include "ref_ctl.h"
@@ -65,5 +67,15 @@ double gait_zd_invariance_residual(const gait_t *g, const model_params_t *p);
 /* Analyse the zero dynamics on n_intervals (even, 20..4000) uniform theta1 intervals.
  * Returns 0 when computed (see out->ok for whether an orbit exists), -1 on bad input. */
 int gait_zd_analyse(const gait_t *g, const model_params_t *p, int n_intervals, gait_zd_t *out);
+
+/* A gait file's dtheta1_minus fact (gait_t.dtheta1_minus_rad_s, docs/gait.md) must be the
+ * rate of the gait's own orbit within this relative tolerance (0.1 %: facts written by
+ * biped-gait agree to 1e-15; a fact rounded to 4 digits still passes). */
+#define GAIT_ZD_FACT_REL_TOL 1e-3
+
+/* Check g's dtheta1_minus fact against z, the analysis of g at gravity g_m_s2: 0 when it
+ * agrees within GAIT_ZD_FACT_REL_TOL or does not apply (no fact, or facts of another g: the
+ * file's `g`); -1 with the disagreement in why (a fact for a gait with no orbit disagrees). */
+int gait_zd_check_fact(const gait_t *g, const gait_zd_t *z, double g_m_s2, char *why, size_t why_len);
 
 #endif /* GAIT_ZD_H */

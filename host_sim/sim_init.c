@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "gait_io.h"
+#include "gait_stab.h"
 #include "gait_textbook.h"
 #include "gait_zd.h"
 #include "gaits.h"
@@ -57,37 +58,24 @@ int sim_gait_load(const char *name, sim_gait_t *out, char *err, size_t errlen)
     return 0;
 }
 
-/* dtheta1- of the orbit: the file's fact when computed with this g, else the zero dynamics. */
-static int orbit_rate(const gait_t *g, const model_params_t *p, double *dth, char *err, size_t errlen)
+void sim_start_default(sim_start_t *st)
 {
-    if (g->dtheta1_minus_rad_s > 0.0 && fabs(g->facts.g_m_s2 - p->g_m_s2) < 1e-9) {
-        *dth = g->dtheta1_minus_rad_s;
-        return 0;
-    }
-    gait_zd_t z;
-    if (gait_zd_analyse(g, p, 1000, &z) != 0) {
-        snprintf(err, errlen, "gait '%s': the zero-dynamics analysis rejected it", g->name);
-        return -1;
-    }
-    if (!z.ok) {
-        snprintf(err, errlen, "gait '%s' has no periodic orbit: %s", g->name, z.why);
-        return -1;
-    }
-    *dth = z.dtheta1_minus_rad_s;
-    return 0;
+    memset(st, 0, sizeof *st);
+    st->kind = SIM_START_ORBIT;
+    st->orbit_grid = 1000;
+    st->vel_scale = 1.0;
+    plant_config_default(&st->plant);
+    ref_ctl_cfg_t c;
+    ref_ctl_cfg_default(&c);
+    st->kp_per_s2 = c.kp_per_s2;
+    st->kd_per_s = c.kd_per_s;
+    st->u_max_nm = c.u_max_nm;
 }
 
-int sim_init_pre_impact(const sim_gait_t *gait, const model_params_t *p, double q[3], double dq[3], char *err,
-                        size_t errlen)
+/* The constraint surface at s = 1 with dtheta1- = dth: q = (theta1-, b_swing(1), b_torso(1)),
+ * dq = c(theta1-) dth. */
+static void surface_minus(const gait_t *g, double dth, double q[3], double dq[3])
 {
-    if (gait->is_book) {
-        memcpy(q, BOOK_Q_MINUS_RAD, sizeof BOOK_Q_MINUS_RAD);
-        memcpy(dq, BOOK_DQ_MINUS_RAD_S, sizeof BOOK_DQ_MINUS_RAD_S);
-        return 0;
-    }
-    const gait_t *g = &gait->g;
-    double dth = 0.0;
-    if (orbit_rate(g, p, &dth, err, errlen) != 0) return -1;
     ref_gait_t rg;
     gait_to_ref(g, &rg);
     double bt[3], bs[3];
@@ -96,15 +84,118 @@ int sim_init_pre_impact(const sim_gait_t *gait, const model_params_t *p, double 
     double sdot = 1.0 / (g->theta1_minus_rad - g->theta1_plus_rad); /* ds/dtheta1 */
     q[0] = g->theta1_minus_rad, q[1] = bs[0], q[2] = bt[0];
     dq[0] = dth, dq[1] = bs[1] * sdot * dth, dq[2] = bt[1] * sdot * dth; /* dq = c(theta1-) dtheta1- */
+}
+
+/* dtheta1- of the zero-dynamics orbit on n intervals, for the orbit start: refused when the
+ * analysis does not apply (not hybrid invariant), finds no orbit, or the file's fact disagrees. */
+static int orbit_rate(const gait_t *g, const char *label, const model_params_t *p, int n, double *dth,
+                      sim_start_info_t *info, char *err, size_t errlen)
+{
+    gait_zd_t z;
+    if (gait_zd_analyse(g, p, n, &z) != 0) {
+        snprintf(err, errlen, "gait '%s': the zero-dynamics analysis rejected it (%d intervals)", label, n);
+        return -1;
+    }
+    info->invariance_residual = z.invariance_residual;
+    if (!(z.invariance_residual <= SIM_INIT_INVARIANCE_TOL)) {
+        snprintf(err, errlen,
+                 "gait '%s' is not hybrid invariant (residual %.3g > %g): its zero dynamics do not survive the "
+                 "impact, so the zero-dynamics analysis does not apply and gives no orbit to start on; start it "
+                 "from the closed-loop fixed point (--start fixed-point) or a given pre-impact rate "
+                 "(--start dtheta1=X)",
+                 label, z.invariance_residual, SIM_INIT_INVARIANCE_TOL);
+        return -1;
+    }
+    if (!z.ok) {
+        snprintf(err, errlen, "gait '%s' has no periodic orbit: %s", label, z.why);
+        return -1;
+    }
+    char why[300];
+    if (gait_zd_check_fact(g, &z, p->g_m_s2, why, sizeof why) != 0) {
+        snprintf(err, errlen, "gait '%s': %s", label, why);
+        return -1;
+    }
+    *dth = z.dtheta1_minus_rad_s;
     return 0;
 }
 
-static int init_state(const sim_gait_t *gait, const model_params_t *p, double vel_scale, plant_state_t *out,
-                      double *dth1_minus_rad_s, char *err, size_t errlen)
+/* The closed-loop fixed point (gait_stab) of st's plant and controller: its pre-impact state. */
+static int fixed_point(const gait_t *g, const char *label, const model_params_t *p, const sim_start_t *st, double q[3], double dq[3],
+                       sim_start_info_t *info, char *err, size_t errlen)
 {
+    gait_stab_cfg_t cfg;
+    gait_stab_cfg_default(&cfg);
+    gait_to_ref(g, &cfg.gait);
+    cfg.plant = st->plant;
+    cfg.plant.model = *p;
+    gait_zd_ref_cfg(p, &cfg.ctl);
+    cfg.ctl.law = st->ctc ? REF_LAW_CTC : REF_LAW_HZD;
+    cfg.ctl.kp_per_s2 = st->kp_per_s2;
+    cfg.ctl.kd_per_s = st->kd_per_s;
+    cfg.ctl.u_max_nm = st->u_max_nm;
+    gait_zd_t z; /* Newton starts on the zero-dynamics orbit, when there is one */
+    const int n = st->orbit_grid > 0 ? st->orbit_grid : 1000;
+    const double dth0 = gait_zd_analyse(g, p, n, &z) == 0 && z.ok ? z.dtheta1_minus_rad_s : 1.5;
+    double x[GAIT_STAB_N], J[GAIT_STAB_N][GAIT_STAB_N], res = 0.0;
+    surface_minus(g, dth0, q, dq);
+    gait_stab_to_section(&cfg, q, dq, x);
+    const int it = gait_stab_fixed_point(&cfg, x, J, 12, &res);
+    if (it < 0) {
+        snprintf(err, errlen,
+                 "gait '%s': no closed-loop fixed point found (Newton from dtheta1- = %.4g rad/s, 12 iterations: "
+                 "the walker falls or the map fails; biped-stability shows the same closed loop without saturation)",
+                 label, dth0);
+        return -1;
+    }
+    gait_stab_from_section(&cfg, x, q, dq);
+    info->newton_iterations = it;
+    info->fixed_point_residual = res;
+    return 0;
+}
+
+static int pre_impact(const sim_gait_t *gait, const model_params_t *p, const sim_start_t *st, double q[3], double dq[3],
+                      sim_start_info_t *info, char *err, size_t errlen)
+{
+    const gait_t *g = &gait->g;
+    switch (st->kind) {
+    case SIM_START_ORBIT: {
+        if (gait->is_book) {
+            memcpy(q, BOOK_Q_MINUS_RAD, sizeof BOOK_Q_MINUS_RAD);
+            memcpy(dq, BOOK_DQ_MINUS_RAD_S, sizeof BOOK_DQ_MINUS_RAD_S);
+            break;
+        }
+        double dth = 0.0;
+        if (orbit_rate(g, gait->label, p, st->orbit_grid > 0 ? st->orbit_grid : 1000, &dth, info, err, errlen) != 0) return -1;
+        surface_minus(g, dth, q, dq);
+        break;
+    }
+    case SIM_START_FIXED_POINT:
+        if (fixed_point(g, gait->label, p, st, q, dq, info, err, errlen) != 0) return -1;
+        break;
+    case SIM_START_DTHETA1:
+        if (!(st->dtheta1_rad_s > 0.0 && isfinite(st->dtheta1_rad_s))) {
+            snprintf(err, errlen, "the start's dtheta1- must be a finite rate > 0 rad/s");
+            return -1;
+        }
+        surface_minus(g, st->dtheta1_rad_s, q, dq);
+        break;
+    }
+    info->dtheta1_minus_rad_s = dq[0];
+    return 0;
+}
+
+int sim_init_start(const sim_gait_t *gait, const model_params_t *p, const sim_start_t *st, plant_state_t *out,
+                   double q_minus[3], double dq_minus[3], sim_start_info_t *info, char *err, size_t errlen)
+{
+    sim_start_info_t tmp;
+    if (info == NULL) info = &tmp;
+    memset(info, 0, sizeof *info);
     double q[3], dq[3], imp[2];
-    if (sim_init_pre_impact(gait, p, q, dq, err, errlen) != 0) return -1;
-    for (int i = 0; i < 3; i++) dq[i] *= vel_scale;
+    if (pre_impact(gait, p, st, q, dq, info, err, errlen) != 0) return -1;
+    const double k = st->vel_scale != 0.0 ? st->vel_scale : 1.0;
+    for (int i = 0; i < 3; i++) dq[i] *= k;
+    if (q_minus != NULL) memcpy(q_minus, q, sizeof q);
+    if (dq_minus != NULL) memcpy(dq_minus, dq, sizeof dq);
     memset(out, 0, sizeof *out);
     if (model_impact(p, q, dq, out->q_rad, out->dq_rad_s, imp) != MODEL_OK) {
         snprintf(err, errlen, "gait '%s': the impact map failed at its pre-impact state", gait->label);
@@ -113,18 +204,34 @@ static int init_state(const sim_gait_t *gait, const model_params_t *p, double ve
     out->stance_leg = PLANT_LEG_A;
     out->stance_x_m = 0.0;
     out->t_s = 0.0;
-    if (dth1_minus_rad_s != NULL) *dth1_minus_rad_s = dq[0];
     return 0;
+}
+
+int sim_init_pre_impact(const sim_gait_t *gait, const model_params_t *p, double q[3], double dq[3], char *err,
+                        size_t errlen)
+{
+    sim_start_t st;
+    sim_start_default(&st);
+    plant_state_t s;
+    return sim_init_start(gait, p, &st, &s, q, dq, NULL, err, errlen);
 }
 
 int sim_init_state(const sim_gait_t *gait, const model_params_t *p, plant_state_t *out, double *dth1_minus_rad_s,
                    char *err, size_t errlen)
 {
-    return init_state(gait, p, 1.0, out, dth1_minus_rad_s, err, errlen);
+    sim_start_t st;
+    sim_start_default(&st);
+    sim_start_info_t info;
+    if (sim_init_start(gait, p, &st, out, NULL, NULL, &info, err, errlen) != 0) return -1;
+    if (dth1_minus_rad_s != NULL) *dth1_minus_rad_s = info.dtheta1_minus_rad_s;
+    return 0;
 }
 
 int sim_init_state_scaled(const sim_gait_t *gait, const model_params_t *p, double vel_scale, plant_state_t *out,
                           char *err, size_t errlen)
 {
-    return init_state(gait, p, vel_scale, out, NULL, err, errlen);
+    sim_start_t st;
+    sim_start_default(&st);
+    st.vel_scale = vel_scale;
+    return sim_init_start(gait, p, &st, out, NULL, NULL, NULL, err, errlen);
 }
