@@ -359,7 +359,7 @@ static int verdict(const opts_t *o, const sim_walk_t *w)
     if (t.state == FW_STATE_FAULT) {
         fprintf(stderr, "biped-sim: firmware fault %s (code %u) at t = %.3f s, step %u: drives disabled\n",
                 fw_fault_name(t.fault_code), (unsigned)t.fault_code, 1e-6 * (double)t.fault_time_us,
-                (unsigned)t.stance_swaps + 1u);
+                (unsigned)w->fault_step);
         rc = 1;
     }
     hal_sim_stop_t why = hal_sim_stop_reason();

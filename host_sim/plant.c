@@ -156,8 +156,9 @@ static void log_event(plant_t *p, plant_event_kind_t kind, double t_s, double x_
 static void set_fall(plant_t *p, plant_fall_t f, const char *msg)
 {
     p->fall = f;
+    /* step k is the one the k-th impact ends (the table's numbering): impacts so far + 1 */
     if (snprintf(p->fall_msg, sizeof p->fall_msg, "t = %.6f s, step %u: %s: %s", p->s.t_s,
-                 (unsigned)p->n_impacts, plant_fall_name(f), msg) < 0)
+                 (unsigned)p->n_impacts + 1u, plant_fall_name(f), msg) < 0)
         p->fall_msg[0] = '\0';
 }
 

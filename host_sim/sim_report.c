@@ -126,14 +126,14 @@ static void clearance_tick(sim_report_t *r, const plant_t *p)
     sim_report_clearance_sample(r, s, xz[1]);
 }
 
-static void table_row(sim_report_t *r, const plant_t *p, const plant_impact_t *im, const sim_tick_info_t *ti)
+static void table_row(sim_report_t *r, const plant_t *p, const plant_impact_t *im)
 {
     if (im->step == 1) {
         r->t_first_impact_s = im->t_s;
         r->x_first_impact_m = im->stance_x_after_m;
     }
-    uint32_t faults = ti->faults_total - r->faults_at_step_start;
-    r->faults_at_step_start = ti->faults_total;
+    uint32_t faults = r->faults_prev_tick - r->faults_at_step_start;
+    r->faults_at_step_start = r->faults_prev_tick;
     if (r->out == NULL) return;
     double clr_m = r->clr_phase_set ? r->clr_min_m : im->min_clearance_m;
     double clear_mm = isfinite(clr_m) ? 1e3 * clr_m : (double)NAN;
@@ -141,7 +141,7 @@ static void table_row(sim_report_t *r, const plant_t *p, const plant_impact_t *i
             im->step_length_m, im->period_s, im->period_s > 0.0 ? im->step_length_m / im->period_s : 0.0,
             im->peak_u_nm[0], im->peak_u_nm[1], im->ke_minus_j - im->ke_plus_j, clear_mm, (unsigned)im->grazes,
             (unsigned)faults, im->invalid == 0 ? "ok" : "INVALID");
-    if (faults > 0) fprintf(r->out, " (last fault code %u)", (unsigned)ti->last_fault_code);
+    if (faults > 0) fprintf(r->out, " (last fault code %u)", (unsigned)r->fault_code_prev_tick);
     fputc('\n', r->out);
     if (im->invalid != 0) {
         char txt[200];
@@ -196,7 +196,7 @@ void sim_report_tick(sim_report_t *r, const plant_t *p, const sim_tick_info_t *t
     print_events(r, p);
     for (; r->impacts_seen < plant_impact_count(p); r->impacts_seen++) {
         const plant_impact_t *im = plant_impact_get(p, r->impacts_seen);
-        if (im != NULL) table_row(r, p, im, ti);
+        if (im != NULL) table_row(r, p, im);
         if (im != NULL) orbit_note(r, im);
         sim_report_clearance_reset(r);
         uint32_t k = r->impacts_seen + 1;
@@ -205,6 +205,8 @@ void sim_report_tick(sim_report_t *r, const plant_t *p, const sim_tick_info_t *t
                     im->t_s);
     }
     clearance_tick(r, p); /* after the rows: this tick's state belongs to the new step */
+    r->faults_prev_tick = ti->faults_total;
+    r->fault_code_prev_tick = ti->last_fault_code;
     r->t_last_s = ti->t_s;
 }
 

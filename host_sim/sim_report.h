@@ -68,6 +68,9 @@ typedef struct {
     double clr_min_m, clr_prev_s, clr_prev_z_m;
     bool clr_have_prev;
     uint32_t impacts_seen, events_seen, faults_at_step_start;
+    /* the faults as of the previous tick: a row counts the faults before the tick that saw
+     * its impact (that tick's firmware run computed on the post-impact state: the new step) */
+    uint32_t faults_prev_tick, fault_code_prev_tick;
     uint64_t rows;
     double t_first_impact_s, x_first_impact_m;
     double t_last_s;

@@ -88,12 +88,17 @@ static double wall_s(void)
 
 static void timed_tick(sim_walk_t *w)
 {
+    fw_telemetry_t t;
+    fw_get_telemetry(&w->fw, &t);
+    const bool was_fault = t.state == FW_STATE_FAULT;
     double t0 = wall_s();
     (void)fw_tick(&w->fw);
     double dt = wall_s() - t0;
     w->fw_wall_sum_s += dt;
     if (dt > w->fw_wall_max_s) w->fw_wall_max_s = dt;
     w->ticks++;
+    fw_get_telemetry(&w->fw, &t);
+    if (t.state == FW_STATE_FAULT && !was_fault) w->fault_step = plant_impact_count(hal_sim_plant()) + 1u;
 }
 
 /* The firmware's model parameters from p: the host conversion, then fw_set_model_params.

@@ -58,6 +58,8 @@ typedef struct {
     fw_t fw;
     sim_walk_cfg_t cfg;
     bool walk_cmd_ok;         /* FW_CMD_WALK was accepted at tick 0 */
+    uint32_t fault_step;      /* the step in which the firmware last entered FAULT (0: never): the
+                               * plant's impacts then + 1, the table's numbering */
     uint64_t ticks;           /* fw_tick calls */
     double fw_wall_sum_s, fw_wall_max_s; /* wall-clock time inside fw_tick */
 } sim_walk_t;

@@ -42,5 +42,17 @@ check --g 100;              grep -q -- "--g: '100' is not a number in \[0.1, 15.
 check --g 0.05;             grep -q -- "--g: '0.05' is not a number in \[0.1, 15.75\]" "$T/err" || { cat "$T/err"; fail "--g 0.05"; }
 "$BIN" --g 15.75 --steps 1 --quiet 2> "$T/err"; rc=$?
 [ $rc -ne 2 ] && ! grep -q "cannot be represented" "$T/err" || { cat "$T/err"; fail "--g 15.75 (inside the range) refused: exit $rc"; }
+# steps are counted alike everywhere: step k is the one the k-th impact ends, and the tick that
+# sees an impact (the firmware computes on the post-impact state) is in the new step. The first
+# impact is at t = 0.7068 s: a fault latched at tick 707 is in step 2 (row 1 counts none), one
+# at tick 700 in step 1; the walker then falls in step 2.
+for k in 707:2:0 700:1:1; do
+    tick=${k%%:*}; rest=${k#*:}; step=${rest%%:*}; row=${rest#*:}
+    "$BIN" --steps 4 --inject "imu-invalid@$tick" > "$T/out" 2> "$T/err"
+    grep -q "firmware fault sensor_invalid (code 1) at t = [0-9.]* s, step $step: drives disabled" "$T/err" \
+        && grep -q "FALL during step 2: t = [0-9.]* s, step 2: " "$T/err" \
+        && awk -v r="$row" '$1 == "1" && $11 != r {bad = 1} $1 == "1" {seen = 1} END {exit bad || !seen}' "$T/out" \
+        || { cat "$T/out" "$T/err"; fail "inject @$tick: step numbers (fault step $step, fall step 2, row 1 faults $row)"; }
+done
 check --log /nonexistent-dir/x.csv --steps 1; grep -q "/nonexistent-dir/x.csv" "$T/err" || fail "unwritable log"
 echo "ok"
