@@ -1,5 +1,6 @@
 /* cmd_drives.c - biped-drives: the walker's plant with both drive stand-ins and the torso IMU node on a CAN interface */
 /* SPDX-License-Identifier: MIT */
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <net/if.h>
@@ -34,13 +35,16 @@ static const char USAGE[] =
     "                       of the tick (default; deterministic)\n"
     "  --wall               the plant advances every 1 ms of wall-clock time\n"
     "  --in-process         no CAN interface: run the firmware (GAIT_DEFAULT, walk) here through\n"
-    "                       the in-memory transport hal/sim/hal_sim_wire.h (the reference run)\n"
+    "                       the in-memory transport hal/sim/hal_sim_wire.h (the reference run);\n"
+    "                       --drop, --seed, --drop-burst and --fault act on it as on a bus;\n"
+    "                       --timeout-mode, --wall and --if are refused (the firmware's side\n"
+    "                       sends every drive a frame every tick: no drive can time out)\n"
     "  --steps N            stop after N impacts (default 0: no limit)\n"
     "  --ticks N            stop after N plant ticks (default 0: no limit)\n"
     "  --log FILE           one CSV row per tick (biped-sim's columns)\n"
     "  --timeout-mode M     limp | damp | disarm (drive command timeout, 25 ms)\n"
     "  --drop F             drop each reply with probability F (0..1, seeded)\n"
-    "  --seed N             seed of --drop (default 1)\n"
+    "  --seed N             seed of --drop, a whole number 0..2^64-1 (default 1)\n"
     "  --drop-burst T:L     drop every reply in plant ticks T .. T+L-1\n"
     "  --fault T:D:C        at tick T drive D (1 or 2) raises fault code C (1..255)\n"
     "  --quiet              no table; no summary on stderr\n"
@@ -59,14 +63,36 @@ typedef struct {
     long burst_t, burst_len;
     long fault_t;
     int fault_drive, fault_code;
+    const char *bus_only, *bus_why; /* the first option given that only a bus run has, and why */
 } opts_t;
 
 static volatile sig_atomic_t g_stop;
 static void on_signal(int s) { (void)s; g_stop = 1; }
 
+/* The accepted values of each option with a value, for the messages. */
+static const char *want_of(const char *opt)
+{
+    static const struct {
+        const char *opt, *want;
+    } W[] = {
+        {"--if", "an interface name of 1..15 characters"},
+        {"--log", "a file name"},
+        {"--ticks", "a whole number >= 0"},
+        {"--steps", "a whole number >= 0"},
+        {"--seed", "a whole number 0..18446744073709551615"},
+        {"--drop", "a probability in [0, 1]"},
+        {"--timeout-mode", "limp, damp or disarm"},
+        {"--drop-burst", "T:L, whole numbers >= 0 (plant ticks T .. T+L-1)"},
+        {"--fault", "T:D:C with a tick T >= 0, a drive D of 1 or 2 and a code C in 1..255"},
+    };
+    for (size_t i = 0; i < sizeof W / sizeof W[0]; i++)
+        if (!strcmp(opt, W[i].opt)) return W[i].want;
+    return "see --help";
+}
+
 static int bad(const char *opt, const char *val)
 {
-    fprintf(stderr, "biped-drives: bad value '%s' for %s (see --help)\n", val ? val : "(missing)", opt);
+    fprintf(stderr, "biped-drives: %s: bad value '%s' (want %s)\n", opt, val ? val : "(missing)", want_of(opt));
     return 2;
 }
 
@@ -78,6 +104,23 @@ static int parse_long(const char *v, long *out)
     return errno || end == v || *end || *out < 0;
 }
 
+/* A whole number of decimal digits only (no sign, no blanks), up to 2^64 - 1. 0 or 1 (bad). */
+static int parse_seed(const char *v, unsigned long *out)
+{
+    if (v[0] < '0' || v[0] > '9') return 1;
+    for (const char *c = v; *c; c++)
+        if (*c < '0' || *c > '9') return 1;
+    char *end = NULL;
+    errno = 0;
+    *out = strtoul(v, &end, 10);
+    return errno != 0 || *end != '\0';
+}
+
+static void bus_only(opts_t *o, const char *opt, const char *why)
+{
+    if (o->bus_only == NULL) o->bus_only = opt, o->bus_why = why;
+}
+
 static int parse(int argc, char **argv, opts_t *o)
 {
     *o = (opts_t){.ifname = "vcan0", .lockstep = 1, .tmode = DRIVE_TIMEOUT_LIMP, .seed = 1, .burst_t = -1, .fault_t = -1};
@@ -86,26 +129,39 @@ static int parse(int argc, char **argv, opts_t *o)
         char *end = NULL;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { fputs(USAGE, stdout); exit(0); }
         else if (!strcmp(a, "--lockstep")) { o->lockstep = 1; continue; }
-        else if (!strcmp(a, "--wall")) { o->lockstep = 0; continue; }
+        else if (!strcmp(a, "--wall")) { o->lockstep = 0; bus_only(o, a, "in-process the plant advances one tick per exchange, never by the clock"); continue; }
         else if (!strcmp(a, "--in-process")) { o->in_process = 1; continue; }
         else if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
         else if (!v) return bad(a, v);
-        else if (!strcmp(a, "--if")) { if (strlen(v) >= IFNAMSIZ) return bad(a, v); o->ifname = v; }
+        else if (!strcmp(a, "--if")) {
+            if (v[0] == '\0' || strlen(v) >= IFNAMSIZ) return bad(a, v);
+            o->ifname = v;
+            bus_only(o, a, "in-process no interface is used");
+        }
         else if (!strcmp(a, "--log")) o->log_path = v;
         else if (!strcmp(a, "--ticks")) { if (parse_long(v, &o->ticks)) return bad(a, v); }
         else if (!strcmp(a, "--steps")) { if (parse_long(v, &o->steps)) return bad(a, v); }
-        else if (!strcmp(a, "--seed")) { o->seed = strtoul(v, &end, 10); if (*end) return bad(a, v); }
-        else if (!strcmp(a, "--drop")) { o->drop = strtod(v, &end); if (*end || !(o->drop >= 0 && o->drop <= 1)) return bad(a, v); }
-        else if (!strcmp(a, "--timeout-mode")) {
+        else if (!strcmp(a, "--seed")) { if (parse_seed(v, &o->seed)) return bad(a, v); }
+        else if (!strcmp(a, "--drop")) {
+            errno = 0;
+            o->drop = strtod(v, &end);
+            if (errno || end == v || *end || !(o->drop >= 0 && o->drop <= 1)) return bad(a, v);
+        } else if (!strcmp(a, "--timeout-mode")) {
             if (!strcmp(v, "limp")) o->tmode = DRIVE_TIMEOUT_LIMP;
             else if (!strcmp(v, "damp")) o->tmode = DRIVE_TIMEOUT_DAMP;
             else if (!strcmp(v, "disarm")) o->tmode = DRIVE_TIMEOUT_DISARM;
             else return bad(a, v);
+            bus_only(o, a, "in-process no drive can time out: the firmware's side sends every drive a frame every tick and nothing drops commands");
         } else if (!strcmp(a, "--drop-burst")) {
-            if (sscanf(v, "%ld:%ld", &o->burst_t, &o->burst_len) != 2 || o->burst_t < 0 || o->burst_len < 0) return bad(a, v);
+            int n = -1; /* the whole value: T:L and nothing after */
+            if (sscanf(v, "%ld:%ld%n", &o->burst_t, &o->burst_len, &n) != 2 || n < 0 || v[n] != '\0' || !isdigit((unsigned char)v[0]) ||
+                o->burst_t < 0 || o->burst_len < 0)
+                return bad(a, v);
         } else if (!strcmp(a, "--fault")) {
-            if (sscanf(v, "%ld:%d:%d", &o->fault_t, &o->fault_drive, &o->fault_code) != 3 || o->fault_t < 0 ||
-                o->fault_drive < 1 || o->fault_drive > 2 || o->fault_code < 1 || o->fault_code > 255)
+            int n = -1;
+            if (sscanf(v, "%ld:%d:%d%n", &o->fault_t, &o->fault_drive, &o->fault_code, &n) != 3 || n < 0 || v[n] != '\0' ||
+                !isdigit((unsigned char)v[0]) || o->fault_t < 0 || o->fault_drive < 1 || o->fault_drive > 2 ||
+                o->fault_code < 1 || o->fault_code > 255)
                 return bad(a, v);
         } else {
             fprintf(stderr, "biped-drives: unknown option '%s' (argument %d; see --help)\n", a, i);
@@ -113,7 +169,35 @@ static int parse(int argc, char **argv, opts_t *o)
         }
         i++;
     }
+    if (o->in_process && o->bus_only) {
+        fprintf(stderr, "biped-drives: %s applies to a bus run only, not with --in-process: %s\n", o->bus_only, o->bus_why);
+        return 2;
+    }
     return 0;
+}
+
+/* splitmix64 -> [0, 1): the --drop draws (same seed = same drops) */
+static double rng01(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return (double)((z ^ (z >> 31)) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* Whether the reply a drive just built in plant tick `tick` is lost: inside --drop-burst, else
+ * one --drop draw per reply, in reply order (the same rule and draws on a bus and in-process). */
+static int drop_reply(const opts_t *o, long tick, uint64_t *rng)
+{
+    return (o->burst_t >= 0 && tick >= o->burst_t && tick < o->burst_t + o->burst_len) ||
+           (o->drop > 0 && rng01(rng) < o->drop);
+}
+
+/* --fault T:D:C on the far side's drives: raised at tick T after that tick's replies. */
+static void schedule_fault(const opts_t *o, drive_t drv[2])
+{
+    if (o->fault_t >= 0)
+        drive_schedule_fault(&drv[o->fault_drive - 1], (uint64_t)o->fault_t * CAN_CFG_TICK_US, (uint8_t)o->fault_code);
 }
 
 /* ---- the world: plant, report, stop rules --------------------------------------------- */
@@ -221,12 +305,28 @@ static int run_in_process(world_t *w, const opts_t *o)
     if (fw_init(&fw, &fc, &GAIT_DEFAULT) != FW_OK) return 1;
     static hal_sim_wire_t wire;
     hal_sim_wire_init(&wire, CAN_CFG_TICK_US, 0, NULL);
+    schedule_fault(o, wire.far.drv);
+    uint64_t rng = o->seed;
+    uint32_t dropped = 0;
     bool on = false, walked = false;
     double tau[2] = {0, 0};
     world_row(w, tau);
     for (int done = 0; !done && !g_stop;) {
         uint64_t t_us = (uint64_t)w->tick * CAN_CFG_TICK_US;
         hal_sim_wire_exchange(&wire, &w->plant, t_us, tau);
+        /* the replies of this tick (the drives' order, then the IMU frame, which is never
+         * dropped) lose what --drop / --drop-burst say, as on a bus */
+        can_frame8_t f, keep[CAN_MEM_CAP];
+        unsigned n = 0;
+        while (n < CAN_MEM_CAP && can_mem_pop(&wire.to_host, &f)) {
+            if (f.id == CAN_CFG_ID_MASTER && drop_reply(o, w->tick, &rng)) {
+                dropped++;
+                wire.frames_on_bus--; /* counted as crossing; it did not */
+            } else {
+                keep[n++] = f;
+            }
+        }
+        for (unsigned k = 0; k < n; k++) (void)can_mem_push(&wire.to_host, &keep[k]);
         done = world_step(w, o, tau);
         uint64_t now_us = (uint64_t)w->tick * CAN_CFG_TICK_US;
         hal_sim_wire_receive(&wire, t_us, now_us);
@@ -243,10 +343,14 @@ static int run_in_process(world_t *w, const opts_t *o)
     }
     fw_telemetry_t tel;
     fw_get_telemetry(&fw, &tel);
+    const drive_t *d = wire.far.drv;
     if (!o->quiet)
-        fprintf(stderr, "biped-drives: in-process: ticks=%ld fw_state=%s fw_fault=%s mode=%s frames=%u\n", w->tick,
-                fw_state_name(tel.state), fw_fault_name(tel.last_fault_code), can_policy_mode_name(wire.pol.mode),
-                wire.frames_on_bus);
+        fprintf(stderr,
+                "biped-drives: in-process: ticks=%ld fw_state=%s fw_fault=%s mode=%s cause=%s frames=%u "
+                "replies_dropped=%u A{state=%s fault=%u} B{state=%s fault=%u}\n",
+                w->tick, fw_state_name(tel.state), fw_fault_name(tel.last_fault_code),
+                can_policy_mode_name(wire.pol.mode), can_policy_cause_name(wire.pol.cause), wire.frames_on_bus,
+                dropped, drive_state_name(d[0].state), d[0].fault, drive_state_name(d[1].state), d[1].fault);
     return world_end(w);
 }
 
@@ -298,15 +402,6 @@ static uint64_t mono_us(void)
     return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
 }
 
-/* splitmix64 -> [0, 1): the --drop draws (same seed = same drops) */
-static double rng01(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return (double)((z ^ (z >> 31)) >> 11) * (1.0 / 9007199254740992.0);
-}
-
 typedef struct {
     int fd;
     can_mem_far_t far;
@@ -331,9 +426,7 @@ static int bus_drain(bus_t *b, world_t *w, const opts_t *o, uint64_t now_us)
         int i = can_mem_far_on_frame(&b->far, &w->plant, &f, now_us, &rep);
         if (i < 0) continue;
         b->got[i] = 1;
-        int drop = (o->burst_t >= 0 && w->tick >= o->burst_t && w->tick < o->burst_t + o->burst_len) ||
-                   (o->drop > 0 && rng01(&b->rng) < o->drop);
-        if (drop) b->dropped++;
+        if (drop_reply(o, w->tick, &b->rng)) b->dropped++;
         else send_frame(b->fd, &rep);
     }
     return 0;
@@ -350,6 +443,7 @@ static int run_can(world_t *w, const opts_t *o)
         dc[i].timeout_mode = o->tmode;
     }
     can_mem_far_init(&b.far, dc);
+    schedule_fault(o, b.far.drv);
     b.rng = o->seed;
     double tau[2] = {0, 0};
     world_row(w, tau);
@@ -369,7 +463,6 @@ static int run_can(world_t *w, const opts_t *o)
         can_frame8_t imu;
         can_mem_far_imu(&b.far, &w->plant, &imu);
         send_frame(b.fd, &imu);
-        if (w->tick == o->fault_t) drive_inject_fault(&b.far.drv[o->fault_drive - 1], (uint8_t)o->fault_code);
         can_mem_far_torques(&b.far, &w->plant, t_us, CAN_CFG_TICK_US * 1e-6, tau);
         done = world_step(w, o, tau);
         b.got[0] = b.got[1] = 0;

@@ -126,6 +126,11 @@ static double clamp_t(const drive_t *d, double t)
 
 double drive_torque_nm(drive_t *d, uint64_t now_us)
 {
+    if (d->scheduled_fault != CAN_FAULT_NONE && now_us >= d->scheduled_fault_us) {
+        const uint8_t code = d->scheduled_fault;
+        d->scheduled_fault = CAN_FAULT_NONE;
+        drive_inject_fault(d, code);
+    }
     if (d->state != DRIVE_MOTOR) {
         d->tau_nm = 0.0;
         return 0.0;
@@ -165,6 +170,12 @@ void drive_inject_fault(drive_t *d, uint8_t code)
     if (code == CAN_FAULT_NONE) return;
     d->injected_fault = code;
     enter_fault(d, code);
+}
+
+void drive_schedule_fault(drive_t *d, uint64_t at_us, uint8_t code)
+{
+    d->scheduled_fault = code;
+    d->scheduled_fault_us = at_us;
 }
 
 void drive_clear_injected(drive_t *d)

@@ -51,6 +51,8 @@ typedef struct {
     drive_state_t state;
     uint8_t fault;             /* CAN_FAULT_* shown in b7 */
     uint8_t injected_fault;    /* a persisting injected cause (0 = none) */
+    uint8_t scheduled_fault;   /* drive_schedule_fault's code (0 = none pending) */
+    uint64_t scheduled_fault_us;
     can_cmd_t cmd;             /* last applied command, as decoded */
     uint64_t last_cmd_us;
     bool timed_out;            /* LIMP active or DAMP latched */
@@ -84,6 +86,10 @@ void drive_step_thermal(drive_t *d, double dt_s);
  * clear it) until drive_clear_injected(). */
 void drive_inject_fault(drive_t *d, uint8_t code);
 void drive_clear_injected(drive_t *d);
+/* The same injection at a time: the first drive_torque_nm at or after at_us raises it, so the
+ * replies of that tick (built before the torques, can_mem.h's order) still show no fault and
+ * no torque is applied from that tick on (biped-drives --fault T:D:C on a bus and in-process). */
+void drive_schedule_fault(drive_t *d, uint64_t at_us, uint8_t code);
 
 const char *drive_state_name(drive_state_t s);
 

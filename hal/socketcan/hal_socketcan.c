@@ -30,6 +30,7 @@ static q9_22_t g_torque_nm[HAL_NLEGS];
 static can_policy_mode_t g_logged_mode;
 static uint8_t g_op_code; /* a valid operator command not yet taken (0: none) */
 static uint32_t g_op_frames, g_op_bad;
+static hal_socketcan_timing_t g_timing;
 
 static uint64_t mono_ns(void)
 {
@@ -100,6 +101,7 @@ hal_err_t hal_init(uint32_t tick_period_us)
     g_tick = 0;
     g_t0_ns = mono_ns();
     g_sent_this_tick = false;
+    memset(&g_timing, 0, sizeof g_timing);
     memset(g_torque_nm, 0, sizeof g_torque_nm);
     can_policy_config_t pc;
     can_policy_config_default(&pc);
@@ -235,15 +237,22 @@ hal_err_t hal_wait_next_tick(void)
     if (g_fd < 0) return HAL_ERR_STATE;
     if (!g_sent_this_tick) send_tick(); /* the drives are polled every tick */
     hal_err_t rc = HAL_OK;
+    g_timing.ticks++;
     if (g_cfg.lockstep) {
-        if (wait_lockstep() == HAL_ERR_IO) can_policy_go_safe(&g_pol, CAN_POLICY_CAUSE_IO);
+        const hal_err_t w = wait_lockstep();
+        if (w == HAL_ERR_IO) can_policy_go_safe(&g_pol, CAN_POLICY_CAUSE_IO);
+        if (w == HAL_ERR_TIMEOUT) g_timing.lockstep_timeouts++;
         g_tick++;
     } else {
         g_tick++;
         uint64_t due = g_t0_ns + g_tick * (uint64_t)g_period_us * 1000u;
-        if (mono_ns() > due) rc = HAL_ERR_TIMEOUT;
+        if (mono_ns() > due) rc = HAL_ERR_TIMEOUT, g_timing.late++;
         struct timespec ts = {.tv_sec = (time_t)(due / 1000000000u), .tv_nsec = (long)(due % 1000000000u)};
         while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {}
+        const uint64_t woke = mono_ns();
+        const uint64_t late_us = woke > due ? (woke - due) / 1000u : 0u;
+        g_timing.wake_sum_us += late_us;
+        if (late_us > g_timing.wake_max_us) g_timing.wake_max_us = late_us > UINT32_MAX ? UINT32_MAX : (uint32_t)late_us;
         drain();
     }
     can_policy_end_tick(&g_pol, hal_time_now_us());
@@ -297,6 +306,8 @@ void hal_socketcan_operator_counts(uint32_t *frames, uint32_t *bad)
     *frames = g_op_frames;
     *bad = g_op_bad;
 }
+
+void hal_socketcan_timing(hal_socketcan_timing_t *out) { *out = g_timing; }
 
 void hal_socketcan_reenable(void)
 {

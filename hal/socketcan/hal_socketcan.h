@@ -26,6 +26,18 @@ bool hal_socketcan_take_command(uint8_t *code);
 void hal_socketcan_operator_counts(uint32_t *frames, uint32_t *bad);
 /* The policy state and counters (read-only). */
 const can_policy_t *hal_socketcan_policy(void);
+/* How the ticks went (since hal_init). */
+typedef struct {
+    uint64_t ticks;             /* hal_wait_next_tick calls */
+    uint32_t late;              /* wall clock: the tick's due time had passed before the wait
+                                 * (hal_wait_next_tick returned HAL_ERR_TIMEOUT) */
+    uint32_t lockstep_timeouts; /* lockstep: the tick's IMU frame did not come within the timeout */
+    uint32_t wake_max_us;       /* wall clock: the latest wake-up after a tick's due time (the
+                                 * jitter; a late tick counts how late it was) */
+    uint64_t wake_sum_us;       /* their sum: the mean is wake_sum_us / ticks */
+} hal_socketcan_timing_t;
+void hal_socketcan_timing(hal_socketcan_timing_t *out);
+
 /* Send exit motor mode to every drive and close the socket. */
 void hal_socketcan_shutdown(void);
 

@@ -1,12 +1,16 @@
 /* main_fwcan.c - biped-fwcan: the firmware (or a test controller) on the SocketCAN backend hal/socketcan */
 /* SPDX-License-Identifier: MIT */
+#include <errno.h>
+#include <limits.h>
 #include <math.h>
+#include <net/if.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fw.h"
+#include "fw_supervisor.h"
 #include "can_config.h"
 #include "gaits.h"
 #include "hal.h"
@@ -31,16 +35,104 @@ static const char USAGE[] =
     "  --reenable-at T        at tick T: the explicit re-enable (firmware: and FW_CMD_REENABLE)\n"
     "  --print                one line per tick on stdout\n"
     "  --verbose              policy transitions on stderr\n"
-    "  Prints a summary line 'fwcan: key=value ...' on stdout at the end (with the firmware's\n"
-    "  state, latched fault and the tick it latched: fw_state= fw_fault= fw_fault_tick=).\n";
+    "  Prints summary lines 'fwcan: key=value ...' on stdout at the end: the firmware's state,\n"
+    "  latched fault and the tick it latched (fw_state= fw_fault= fw_fault_tick=), the bus\n"
+    "  policy's counts, and 'fwcan: timing:' (late= ticks whose due time had passed before the\n"
+    "  wait, wake_max_us= wake_mean_us= the wake-up after the due time, lockstep_timeouts=,\n"
+    "  overruns= fw_tick computes longer than the tick, max_compute_us=, init_late= ticks INIT\n"
+    "  did not count because they were late). A run in which the firmware never walked says why\n"
+    "  on stderr ('biped-fwcan: did not walk: ...').\n"
+    "  Exit: 0, 1 when the run ended with the firmware in FAULT or the bus policy SAFE, 2 bad\n"
+    "  arguments.\n";
 
 static volatile sig_atomic_t g_stop;
 static void on_signal(int s) { (void)s; g_stop = 1; }
 
-static int bad(const char *opt, const char *val)
+static int bad(const char *opt, const char *val, const char *want)
 {
-    fprintf(stderr, "biped-fwcan: bad value '%s' for %s (see --help)\n", val ? val : "(missing)", opt);
+    fprintf(stderr, "biped-fwcan: %s: bad value '%s' (want %s)\n", opt, val ? val : "(missing)", want);
     return 2;
+}
+
+/* v is a whole number of decimal digits in [lo, hi] (no sign, no blanks, not empty). */
+static int whole(const char *v, long lo, long hi, long *out)
+{
+    if (v[0] < '0' || v[0] > '9') return -1;
+    char *end = NULL;
+    errno = 0;
+    const long x = strtol(v, &end, 10);
+    if (errno != 0 || *end != '\0' || x < lo || x > hi) return -1;
+    *out = x;
+    return 0;
+}
+
+/* "A,B": two finite numbers with |x| < 500 N m and nothing else. */
+static int torques(const char *v, double tq[2])
+{
+    int n = -1;
+    double a = 0.0, b = 0.0;
+    if (sscanf(v, "%lf,%lf%n", &a, &b, &n) != 2 || n < 0 || v[n] != '\0' || !(fabs(a) < 500) || !(fabs(b) < 500))
+        return -1;
+    tq[0] = a, tq[1] = b;
+    return 0;
+}
+
+/* What kept the firmware from walking (counted per tick while it was in INIT or IDLE). */
+typedef struct {
+    long init_ticks, init_late, init_invalid, init_stale, init_drive;
+    long walk_tick; /* the first tick in WALK (-1: never) */
+} walk_why_t;
+
+/* Count why INIT did not move on this tick: INIT leaves at the first tick with every sensor
+ * valid and fresh, no drive fault code and the tick on time (fw_step: a late tick or a bad
+ * reading is no fault in INIT, the tick just does not count). */
+static void note_init(walk_why_t *w, const fw_t *fw)
+{
+    hal_sensors_t s;
+    (void)hal_read_sensors(&s);
+    w->init_ticks++;
+    const uint32_t f = fw_sup_check_sensors(fw, &s);
+    if (f == FW_FAULT_SENSOR_INVALID) w->init_invalid++;
+    else if (f == FW_FAULT_SENSOR_STALE) w->init_stale++;
+    else if (f == FW_FAULT_DRIVE) w->init_drive++;
+    else w->init_late++; /* what else keeps INIT: the deadline check (wait late, or a time stamp jump) */
+}
+
+/* The end of a run: the timing line, why the firmware did not walk (when it did not), and the
+ * exit status (1 when the firmware ended in FAULT or the policy SAFE). */
+static int report_end(const fw_t *fw, const walk_why_t *ww, long ticks_run, long walk_at, bool lockstep)
+{
+    hal_socketcan_timing_t tm;
+    hal_socketcan_timing(&tm);
+    fw_telemetry_t tel = {0};
+    if (fw) fw_get_telemetry(fw, &tel);
+    printf("fwcan: timing: clock=%s ticks=%llu late=%u wake_max_us=%u wake_mean_us=%.1f lockstep_timeouts=%u "
+           "overruns=%u max_compute_us=%u init_late=%ld\n",
+           lockstep ? "lockstep" : "wall", (unsigned long long)tm.ticks, (unsigned)tm.late, (unsigned)tm.wake_max_us,
+           tm.ticks ? (double)tm.wake_sum_us / (double)tm.ticks : 0.0, (unsigned)tm.lockstep_timeouts,
+           (unsigned)tel.overruns, (unsigned)tel.max_compute_us, ww->init_late);
+    if (fw && ww->walk_tick < 0) {
+        if (tel.state == FW_STATE_INIT)
+            fprintf(stderr,
+                    "biped-fwcan: did not walk: the firmware never left INIT in %ld ticks: INIT moves on at the first "
+                    "tick with every sensor valid and fresh, no drive fault code and the tick on time (there a late "
+                    "tick or a bad reading is no fault, the tick just does not count): %ld ticks late, %ld with a "
+                    "sensor invalid, %ld stale, %ld with a drive fault code\n",
+                    ww->init_ticks, ww->init_late, ww->init_invalid, ww->init_stale, ww->init_drive);
+        else if (tel.state == FW_STATE_FAULT)
+            fprintf(stderr, "biped-fwcan: did not walk: the firmware latched fault %s before walking\n",
+                    fw_fault_name(tel.fault_code));
+        else if (walk_at < 0)
+            fprintf(stderr, "biped-fwcan: did not walk: no --walk-at and no operator walk frame: the firmware held "
+                            "IDLE as told\n");
+        else if (walk_at >= ticks_run)
+            fprintf(stderr, "biped-fwcan: did not walk: the run ended after %ld ticks, before --walk-at %ld\n",
+                    ticks_run, walk_at);
+        else
+            fprintf(stderr, "biped-fwcan: did not walk: the firmware ended in %s\n", fw_state_name(tel.state));
+    }
+    const can_policy_t *p = hal_socketcan_policy();
+    return (fw && tel.state == FW_STATE_FAULT) || p->mode == CAN_POLICY_SAFE ? 1 : 0;
 }
 
 int main(int argc, char **argv)
@@ -51,24 +143,32 @@ int main(int argc, char **argv)
     int print = 0, test = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        char *end = NULL;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { fputs(USAGE, stdout); return 0; }
         else if (!strcmp(a, "--lockstep")) cfg.lockstep = true;
         else if (!strcmp(a, "--print")) print = 1;
         else if (!strcmp(a, "--test")) test = 1;
         else if (!strcmp(a, "--verbose")) cfg.verbose = true;
-        else if (!v) return bad(a, v);
-        else if (!strcmp(a, "--if")) { cfg.ifname = v; i++; }
-        else if (!strcmp(a, "--ticks")) { ticks = strtol(v, &end, 10); if (*end || ticks < 0) return bad(a, v); i++; }
-        else if (!strcmp(a, "--reenable-at")) { reenable_at = strtol(v, &end, 10); if (*end || reenable_at < 0) return bad(a, v); i++; }
-        else if (!strcmp(a, "--walk-at")) { walk_at = strtol(v, &end, 10); if (*end || walk_at < 0) return bad(a, v); i++; }
-        else if (!strcmp(a, "--lockstep-timeout-ms")) {
-            long ms = strtol(v, &end, 10);
-            if (*end || ms < 1 || ms > 60000) return bad(a, v);
+        else if (!v) return bad(a, v, "a value");
+        else if (!strcmp(a, "--if")) {
+            if (v[0] == '\0' || strlen(v) >= IFNAMSIZ) return bad(a, v, "an interface name of 1..15 characters");
+            cfg.ifname = v;
+            i++;
+        } else if (!strcmp(a, "--ticks")) {
+            if (whole(v, 0, LONG_MAX, &ticks)) return bad(a, v, "a whole number >= 0 (0: until SIGINT/SIGTERM)");
+            i++;
+        } else if (!strcmp(a, "--reenable-at")) {
+            if (whole(v, 0, LONG_MAX, &reenable_at)) return bad(a, v, "a tick, a whole number >= 0");
+            i++;
+        } else if (!strcmp(a, "--walk-at")) {
+            if (whole(v, 0, LONG_MAX, &walk_at)) return bad(a, v, "a tick, a whole number >= 0");
+            i++;
+        } else if (!strcmp(a, "--lockstep-timeout-ms")) {
+            long ms = 0;
+            if (whole(v, 1, 60000, &ms)) return bad(a, v, "a whole number of ms in [1, 60000]");
             cfg.lockstep_timeout_ms = (uint32_t)ms;
             i++;
         } else if (!strcmp(a, "--torque")) {
-            if (sscanf(v, "%lf,%lf", &tq[0], &tq[1]) != 2 || !(fabs(tq[0]) < 500) || !(fabs(tq[1]) < 500)) return bad(a, v);
+            if (torques(v, tq)) return bad(a, v, "A,B: two torques in N m, each |x| < 500");
             i++;
         } else {
             fprintf(stderr, "biped-fwcan: unknown option '%s' (see --help)\n", a);
@@ -97,10 +197,11 @@ int main(int argc, char **argv)
         fw = &fw_inst;
     }
     const q9_22_t t_nm[2] = {(q9_22_t)lrint(ldexp(tq[0], 22)), (q9_22_t)lrint(ldexp(tq[1], 22))};
-    long safe_tick = -1, fault_tick = -1;
+    long safe_tick = -1, fault_tick = -1, k_run = 0;
     bool walked = false;
+    walk_why_t ww = {.walk_tick = -1};
     uint32_t op_applied = 0, op_refused = 0;
-    for (long k = 0; (ticks == 0 || k < ticks) && !g_stop; k++) {
+    for (long k = 0; (ticks == 0 || k < ticks) && !g_stop; k++, k_run = k) {
         hal_err_t we = hal_wait_next_tick();
         if (k == reenable_at) {
             hal_socketcan_reenable();
@@ -114,6 +215,7 @@ int main(int argc, char **argv)
             (void)fw_tick(fw);
             fw_telemetry_t tel;
             fw_get_telemetry(fw, &tel);
+            if (tel.state == FW_STATE_INIT) note_init(&ww, fw);
             if (tel.state == FW_STATE_IDLE && !walked && walk_at >= 0 && k >= walk_at)
                 walked = fw_command(fw, FW_CMD_WALK) == FW_OK;
             uint8_t op;
@@ -126,6 +228,7 @@ int main(int argc, char **argv)
                 else op_refused++;
                 fw_get_telemetry(fw, &tel);
             }
+            if (tel.state == FW_STATE_WALK && ww.walk_tick < 0) ww.walk_tick = k;
             if (tel.state == FW_STATE_FAULT && fault_tick < 0) fault_tick = k;
             if (tel.state != FW_STATE_FAULT) fault_tick = -1;
         } else {
@@ -170,6 +273,7 @@ int main(int argc, char **argv)
            p->st.rx_replies, p->st.rx_imu, p->st.bad_dlc, p->st.bad_id, p->st.bad_drive, p->st.bad_crc,
            p->st.spoofed_cmd, p->st.err_frames, p->st.missed[0], p->st.missed[1], p->st.imu_missed, p->st.tx_frames, p->st.tx_dropped,
            p->st.degrade_events, p->st.safe_events);
+    const int rc = report_end(fw, &ww, k_run, walk_at, cfg.lockstep);
     hal_socketcan_shutdown();
-    return 0;
+    return rc;
 }

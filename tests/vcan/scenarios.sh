@@ -161,6 +161,45 @@ sleep 0.3
 kill -TERM $fp; wait $fp; kill $dp; wait $dp
 check "bus-off error frame -> safe (cause bus-off)" '[ "$(kv mode $T/f8.out)" = safe ] && grep -q "cause=bus-off" $T/f8.out'
 
+# 7. biped-drives --in-process applies --drop and --fault as the bus does: with the firmware
+#    walking in lockstep, the same per-step table (the same seeded drops; the fault raised after
+#    tick 2000's replies), and biped-fwcan's exit status and end-of-run report.
+$B/biped-drives --steps 20 --drop 0.01 --seed 3 >"$T/d9.tab" 2>"$T/d9.err" &
+dp=$!; sleep 0.2
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 0 >"$T/f9.out" 2>&1 &
+fp=$!; wait $dp; kill -TERM $fp; wait $fp
+$B/biped-drives --in-process --steps 20 --drop 0.01 --seed 3 >"$T/m9.tab" 2>"$T/m9.err"
+check "in-process --drop 0.01 --seed 3: table byte-identical to the bus run's, same replies dropped" \
+    'grep -q "^end: walked 20 steps" $T/d9.tab && cmp $T/d9.tab $T/m9.tab && [ "$(kv replies_dropped $T/d9.err)" = "$(kv replies_dropped $T/m9.err)" ]'
+$B/biped-drives --ticks 2600 --fault 2000:2:2 >"$T/d10.tab" 2>"$T/d10.err" &
+dp=$!; sleep 0.2
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 2500 >"$T/f10.out" 2>"$T/f10.err"; f10rc=$?
+kill $dp 2>/dev/null; wait $dp
+$B/biped-drives --in-process --ticks 2600 --fault 2000:2:2 >"$T/m10.tab" 2>"$T/m10.err"
+rows() { awk '$1 ~ /^[0-9]+$/' "$1"; }
+check "in-process --fault 2000:2:2: the same steps as on the bus, the same firmware fault" \
+    '[ -n "$(rows $T/m10.tab)" ] && [ "$(rows $T/d10.tab)" = "$(rows $T/m10.tab)" ] && [ "$(kv fw_fault $T/f10.out)" = drive ] && [ "$(kv fw_fault $T/m10.err)" = drive ]'
+check "fwcan: a run that ends in a fault exits 1" '[ $f10rc = 1 ] && [ "$(kv fw_state $T/f10.out)" = fault ]'
+# no drives on the bus: every lockstep wait times out, INIT never sees a valid sensor, the policy
+# goes safe (no reply): counted, explained, exit 1
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 5 --ticks 40 >"$T/f11.out" 2>"$T/f11.err"; f11rc=$?
+check "fwcan without drives: 40 lockstep timeouts, 'did not walk: ... never left INIT' with 40 invalid-sensor ticks, exit 1" \
+    '[ $f11rc = 1 ] && [ "$(kv lockstep_timeouts $T/f11.out)" = 40 ] && grep -q "did not walk: the firmware never left INIT in 40 ticks.*40 with a sensor invalid" $T/f11.err && [ "$(kv mode $T/f11.out)" = safe ]'
+# the walk tick not reached: said so, exit 0 (IDLE, policy ok)
+$B/biped-drives >"$T/d12.tab" 2>"$T/d12.err" &
+dp=$!; sleep 0.2
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 300 --walk-at 500 >"$T/f12.out" 2>"$T/f12.err"; f12rc=$?
+kill $dp; wait $dp
+check "fwcan --walk-at 500 --ticks 300: 'did not walk: ... ended after 300 ticks, before --walk-at 500', exit 0" \
+    '[ $f12rc = 0 ] && grep -q "did not walk: the run ended after 300 ticks, before --walk-at 500" $T/f12.err'
+# wall clock: the timing line is printed (its figures depend on the machine; only its keys here)
+$B/biped-drives --wall >"$T/d13.tab" 2>"$T/d13.err" &
+dp=$!; sleep 0.2
+$B/biped-fwcan --ticks 300 >"$T/f13.out" 2>"$T/f13.err"
+kill $dp; wait $dp
+check "fwcan on the wall clock: timing line (late, wake_max_us, overruns) and why it did not walk" \
+    'grep -q "^fwcan: timing: clock=wall ticks=300 late=[0-9]* wake_max_us=[0-9]* wake_mean_us=[0-9.]* lockstep_timeouts=0 overruns=[0-9]* max_compute_us=[0-9]* init_late=[0-9]*$" $T/f13.out && grep -q "did not walk: " $T/f13.err'
+
 if [ $fails -ne 0 ]; then
     echo "scenarios: $fails failed; logs in $T"
     for f in "$T"/*.err "$T"/f*.out; do echo "== $f"; tail -n 3 "$f"; done
