@@ -163,17 +163,19 @@ check "bus-off error frame -> safe (cause bus-off)" '[ "$(kv mode $T/f8.out)" = 
 
 # 7. biped-drives --in-process applies --drop and --fault as the bus does: with the firmware
 #    walking in lockstep, the same per-step table (the same seeded drops; the fault raised after
-#    tick 2000's replies), and biped-fwcan's exit status and end-of-run report.
+#    tick 2000's replies), and biped-fwcan's exit status and end-of-run report. The lockstep
+#    timeout is long (2 s): a tick whose frames come late under a loaded TCG must not be skipped
+#    (it would change the walk, not test the drops).
 $B/biped-drives --steps 20 --drop 0.01 --seed 3 >"$T/d9.tab" 2>"$T/d9.err" &
 dp=$!; sleep 0.2
-$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 0 >"$T/f9.out" 2>&1 &
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 2000 --ticks 0 >"$T/f9.out" 2>&1 &
 fp=$!; wait $dp; kill -TERM $fp; wait $fp
 $B/biped-drives --in-process --steps 20 --drop 0.01 --seed 3 >"$T/m9.tab" 2>"$T/m9.err"
 check "in-process --drop 0.01 --seed 3: table byte-identical to the bus run's, same replies dropped" \
     'grep -q "^end: walked 20 steps" $T/d9.tab && cmp $T/d9.tab $T/m9.tab && [ "$(kv replies_dropped $T/d9.err)" = "$(kv replies_dropped $T/m9.err)" ]'
 $B/biped-drives --ticks 2600 --fault 2000:2:2 >"$T/d10.tab" 2>"$T/d10.err" &
 dp=$!; sleep 0.2
-$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 2500 >"$T/f10.out" 2>"$T/f10.err"; f10rc=$?
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 2000 --ticks 2500 >"$T/f10.out" 2>"$T/f10.err"; f10rc=$?
 kill $dp 2>/dev/null; wait $dp
 $B/biped-drives --in-process --ticks 2600 --fault 2000:2:2 >"$T/m10.tab" 2>"$T/m10.err"
 rows() { awk '$1 ~ /^[0-9]+$/' "$1"; }
@@ -188,7 +190,7 @@ check "fwcan without drives: 40 lockstep timeouts, 'did not walk: ... never left
 # the walk tick not reached: said so, exit 0 (IDLE, policy ok)
 $B/biped-drives >"$T/d12.tab" 2>"$T/d12.err" &
 dp=$!; sleep 0.2
-$B/biped-fwcan --lockstep --lockstep-timeout-ms 30 --ticks 300 --walk-at 500 >"$T/f12.out" 2>"$T/f12.err"; f12rc=$?
+$B/biped-fwcan --lockstep --lockstep-timeout-ms 2000 --ticks 300 --walk-at 500 >"$T/f12.out" 2>"$T/f12.err"; f12rc=$?
 kill $dp; wait $dp
 check "fwcan --walk-at 500 --ticks 300: 'did not walk: ... ended after 300 ticks, before --walk-at 500', exit 0" \
     '[ $f12rc = 0 ] && grep -q "did not walk: the run ended after 300 ticks, before --walk-at 500" $T/f12.err'
