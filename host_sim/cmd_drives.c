@@ -104,10 +104,11 @@ static int parse_long(const char *v, long *out)
     return errno || end == v || *end || *out < 0;
 }
 
-/* A whole number of decimal digits only (no sign, no blanks), up to 2^64 - 1. 0 or 1 (bad). */
+/* A whole number of decimal digits only (not empty, no sign, no blanks), up to ULONG_MAX
+ * (2^64 - 1 here). 0 or 1 (bad). */
 static int parse_seed(const char *v, unsigned long *out)
 {
-    if (v[0] < '0' || v[0] > '9') return 1;
+    if (v[0] == '\0') return 1;
     for (const char *c = v; *c; c++)
         if (*c < '0' || *c > '9') return 1;
     char *end = NULL;
@@ -129,7 +130,11 @@ static int parse(int argc, char **argv, opts_t *o)
         char *end = NULL;
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { fputs(USAGE, stdout); exit(0); }
         else if (!strcmp(a, "--lockstep")) { o->lockstep = 1; continue; }
-        else if (!strcmp(a, "--wall")) { o->lockstep = 0; bus_only(o, a, "in-process the plant advances one tick per exchange, never by the clock"); continue; }
+        else if (!strcmp(a, "--wall")) {
+            o->lockstep = 0;
+            bus_only(o, a, "in-process the plant advances one tick per exchange, never by the clock");
+            continue;
+        }
         else if (!strcmp(a, "--in-process")) { o->in_process = 1; continue; }
         else if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
         else if (!v) return bad(a, v);
@@ -151,11 +156,12 @@ static int parse(int argc, char **argv, opts_t *o)
             else if (!strcmp(v, "damp")) o->tmode = DRIVE_TIMEOUT_DAMP;
             else if (!strcmp(v, "disarm")) o->tmode = DRIVE_TIMEOUT_DISARM;
             else return bad(a, v);
-            bus_only(o, a, "in-process no drive can time out: the firmware's side sends every drive a frame every tick and nothing drops commands");
+            bus_only(o, a, "in-process no drive can time out: the firmware's side sends every drive a frame every "
+                           "tick and nothing drops commands");
         } else if (!strcmp(a, "--drop-burst")) {
             int n = -1; /* the whole value: T:L and nothing after */
-            if (sscanf(v, "%ld:%ld%n", &o->burst_t, &o->burst_len, &n) != 2 || n < 0 || v[n] != '\0' || !isdigit((unsigned char)v[0]) ||
-                o->burst_t < 0 || o->burst_len < 0)
+            if (sscanf(v, "%ld:%ld%n", &o->burst_t, &o->burst_len, &n) != 2 || n < 0 || v[n] != '\0' ||
+                !isdigit((unsigned char)v[0]) || o->burst_t < 0 || o->burst_len < 0)
                 return bad(a, v);
         } else if (!strcmp(a, "--fault")) {
             int n = -1;
@@ -170,7 +176,8 @@ static int parse(int argc, char **argv, opts_t *o)
         i++;
     }
     if (o->in_process && o->bus_only) {
-        fprintf(stderr, "biped-drives: %s applies to a bus run only, not with --in-process: %s\n", o->bus_only, o->bus_why);
+        fprintf(stderr, "biped-drives: %s applies to a bus run only, not with --in-process: %s\n", o->bus_only,
+                o->bus_why);
         return 2;
     }
     return 0;

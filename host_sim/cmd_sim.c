@@ -160,7 +160,8 @@ static int option_start(const char *a, const char *val, sim_start_t *st)
         char *end = NULL;
         errno = 0;
         const double v = strtod(val + 8, &end);
-        if (errno != 0 || end == val + 8 || *end != '\0' || !(v > 0.0 && v <= 20.0)) return optval_bad(PROG, a, val, WANT);
+        if (errno != 0 || end == val + 8 || *end != '\0' || !(v > 0.0 && v <= 20.0))
+            return optval_bad(PROG, a, val, WANT);
         st->kind = SIM_START_DTHETA1;
         st->dtheta1_rad_s = v;
     } else {

@@ -120,8 +120,8 @@ static int orbit_rate(const gait_t *g, const char *label, const model_params_t *
 }
 
 /* The closed-loop fixed point (gait_stab) of st's plant and controller: its pre-impact state. */
-static int fixed_point(const gait_t *g, const char *label, const model_params_t *p, const sim_start_t *st, double q[3], double dq[3],
-                       sim_start_info_t *info, char *err, size_t errlen)
+static int fixed_point(const gait_t *g, const char *label, const model_params_t *p, const sim_start_t *st, double q[3],
+                       double dq[3], sim_start_info_t *info, char *err, size_t errlen)
 {
     gait_stab_cfg_t cfg;
     gait_stab_cfg_default(&cfg);
@@ -165,7 +165,8 @@ static int pre_impact(const sim_gait_t *gait, const model_params_t *p, const sim
             break;
         }
         double dth = 0.0;
-        if (orbit_rate(g, gait->label, p, st->orbit_grid > 0 ? st->orbit_grid : 1000, &dth, info, err, errlen) != 0) return -1;
+        const int n = st->orbit_grid > 0 ? st->orbit_grid : 1000;
+        if (orbit_rate(g, gait->label, p, n, &dth, info, err, errlen) != 0) return -1;
         surface_minus(g, dth, q, dq);
         break;
     }

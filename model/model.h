@@ -54,7 +54,9 @@ model_err_t model_params_validate(const model_params_t *p);
 const char *model_strerror(model_err_t e);
 
 /* The parameters by index, with the names the commands use (r l m MH MT g) and units. */
-typedef enum { MODEL_PARAM_R, MODEL_PARAM_L, MODEL_PARAM_M, MODEL_PARAM_MH, MODEL_PARAM_MT, MODEL_PARAM_G, MODEL_NPARAMS } model_param_t;
+typedef enum {
+    MODEL_PARAM_R, MODEL_PARAM_L, MODEL_PARAM_M, MODEL_PARAM_MH, MODEL_PARAM_MT, MODEL_PARAM_G, MODEL_NPARAMS
+} model_param_t;
 const char *model_param_name(model_param_t k);
 const char *model_param_unit(model_param_t k);
 double *model_param_ref(model_params_t *p, model_param_t k);

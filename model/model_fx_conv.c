@@ -79,8 +79,9 @@ model_fx_err_t model_fx_params_explain(const model_params_t *in, model_fx_params
     p.p12 = to_fx(&c, "the determinant term p12 = d12c^2 d33", K3, "Q7.24", d12c * d12c * d33, FX_F_Q7_24, 128.0);
     p.p13 = to_fx(&c, "the determinant term p13 = d13c^2 d22", K3, "Q7.24", d13c * d13c * d22, FX_F_Q7_24, 128.0);
     /* k = d c sin (C dq) must keep w = k dq < 256 for |dq| < 32: d12c, d13c < 8 */
-    if (d12c >= 8.0) refuse(&c, "d12c = m r^2 / 2", d12c, KGM2, "is not below 8 (the Coriolis term for |dq| < 32 rad/s)");
-    if (d13c >= 8.0) refuse(&c, "d13c = MT r l", d13c, KGM2, "is not below 8 (the Coriolis term for |dq| < 32 rad/s)");
+    static const char CORIOLIS[] = "is not below 8 (the Coriolis term for |dq| < 32 rad/s)";
+    if (d12c >= 8.0) refuse(&c, "d12c = m r^2 / 2", d12c, KGM2, CORIOLIS);
+    if (d13c >= 8.0) refuse(&c, "d13c = MT r l", d13c, KGM2, CORIOLIS);
     /* coarse-quantised small entries lose relative precision: keep D22, D33 >= 1/16 */
     if (d22 < 0.0625) refuse(&c, "d22 = m r^2 / 4", d22, KGM2, "is below 1/16 (too coarse in Q6.25)");
     if (d33 < 0.0625) refuse(&c, "d33 = MT l^2", d33, KGM2, "is below 1/16 (too coarse in Q6.25)");

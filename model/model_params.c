@@ -1,4 +1,4 @@
-/* model_params.c - default parameters of the three-link walker, their validation, names, and the range one parameter may take */
+/* model_params.c - the walker's default parameters, their validation and names, the range one parameter may take */
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <stddef.h>
