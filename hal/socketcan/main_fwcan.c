@@ -77,7 +77,8 @@ static int torques(const char *v, double tq[2])
     return 0;
 }
 
-/* What kept the firmware from walking (counted per tick while it was in INIT or IDLE). */
+/* What kept the firmware from walking: its ticks in INIT by the check that held it there, and
+ * the first tick in WALK. */
 typedef struct {
     long init_ticks, init_late, init_invalid, init_stale, init_drive;
     long walk_tick; /* the first tick in WALK (-1: never) */
