@@ -189,6 +189,10 @@ int main(int argc, char **argv)
             fprintf(stderr, "biped-gait: %s: %s\n", check, err);
             return done(1);
         }
+        if (gait_zd_check_fact(&g, &z, cfg.p.g_m_s2, err, sizeof err) != 0) {
+            fprintf(stderr, "biped-gait: %s: %s\n", check, err);
+            return done(1);
+        }
     }
     if (book || !check) {
         if (!book) fill_facts(&g, &z, cfg.p.g_m_s2);
