@@ -21,6 +21,7 @@
 #include "fw.h"
 #include "gait_zd.h"
 #include "gaits.h"
+#include "lineio.h"
 #include "outcheck.h"
 #include "sim/hal_sim_wire.h"
 #include "sim_report.h"
@@ -78,12 +79,12 @@ static const char *want_of(const char *opt)
     } W[] = {
         {"--if", "an interface name of 1..15 characters"},
         {"--log", "a file name"},
-        {"--ticks", "a whole number >= 0"},
-        {"--steps", "a whole number >= 0"},
+        {"--ticks", "a whole number in [0, 1e9]"},
+        {"--steps", "a whole number in [0, 1e9]"},
         {"--seed", "a whole number 0..18446744073709551615"},
         {"--drop", "a probability in [0, 1]"},
         {"--timeout-mode", "limp, damp or disarm"},
-        {"--drop-burst", "T:L, whole numbers >= 0 (plant ticks T .. T+L-1)"},
+        {"--drop-burst", "T:L, whole numbers in [0, 1e9] (plant ticks T .. T+L-1)"},
         {"--fault", "T:D:C with a tick T >= 0, a drive D of 1 or 2 and a code C in 1..255"},
     };
     for (size_t i = 0; i < sizeof W / sizeof W[0]; i++)
@@ -97,12 +98,31 @@ static int bad(const char *opt, const char *val)
     return 2;
 }
 
-static int parse_long(const char *v, long *out)
+/* v is a whole number in [0, hi] in the commands' shared syntax (lineio_number: decimal, no
+ * blanks, no hex, not empty). 0, or 1 (bad). */
+static int parse_long(const char *v, long hi, long *out)
 {
-    char *end = NULL;
-    errno = 0;
-    *out = strtol(v, &end, 10);
-    return errno || end == v || *end || *out < 0;
+    double x = 0.0;
+    if (lineio_number(v, &x) != LINEIO_OK || !(x >= 0.0 && x <= (double)hi) || x != floor(x)) return 1;
+    *out = (long)x;
+    return 0;
+}
+
+/* v is exactly n whole numbers in [0, hi] separated by ':' ("T:L", "T:D:C"). 0, or 1 (bad). */
+static int parse_fields(const char *v, int n, long hi, long out[])
+{
+    char buf[64];
+    if (strlen(v) >= sizeof buf) return 1;
+    memcpy(buf, v, strlen(v) + 1);
+    char *p = buf;
+    for (int k = 0; k < n; k++) {
+        char *c = strchr(p, ':');
+        if ((c != NULL) != (k + 1 < n)) return 1; /* a ':' after every field but the last */
+        if (c != NULL) *c = '\0';
+        if (parse_long(p, hi, &out[k]) != 0) return 1;
+        p = c + 1;
+    }
+    return 0;
 }
 
 /* A whole number of decimal digits only (not empty, no sign, no blanks), up to ULONG_MAX
@@ -128,8 +148,7 @@ static int parse(int argc, char **argv, opts_t *o)
     *o = (opts_t){.ifname = "vcan0", .lockstep = 1, .tmode = DRIVE_TIMEOUT_LIMP, .seed = 1, .burst_t = -1, .fault_t = -1};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        char *end = NULL;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { fputs(USAGE, stdout); exit(0); }
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { fputs(USAGE, stdout); exit(outcheck_exit("biped-drives", 0, 1)); }
         else if (!strcmp(a, "--lockstep")) { o->lockstep = 1; continue; }
         else if (!strcmp(a, "--wall")) {
             o->lockstep = 0;
@@ -145,13 +164,11 @@ static int parse(int argc, char **argv, opts_t *o)
             bus_only(o, a, "in-process no interface is used");
         }
         else if (!strcmp(a, "--log")) o->log_path = v;
-        else if (!strcmp(a, "--ticks")) { if (parse_long(v, &o->ticks)) return bad(a, v); }
-        else if (!strcmp(a, "--steps")) { if (parse_long(v, &o->steps)) return bad(a, v); }
+        else if (!strcmp(a, "--ticks")) { if (parse_long(v, 1000000000L, &o->ticks)) return bad(a, v); }
+        else if (!strcmp(a, "--steps")) { if (parse_long(v, 1000000000L, &o->steps)) return bad(a, v); }
         else if (!strcmp(a, "--seed")) { if (parse_seed(v, &o->seed)) return bad(a, v); }
         else if (!strcmp(a, "--drop")) {
-            errno = 0;
-            o->drop = strtod(v, &end);
-            if (errno || end == v || *end || !(o->drop >= 0 && o->drop <= 1)) return bad(a, v);
+            if (lineio_number(v, &o->drop) != LINEIO_OK || !(o->drop >= 0 && o->drop <= 1)) return bad(a, v);
         } else if (!strcmp(a, "--timeout-mode")) {
             if (!strcmp(v, "limp")) o->tmode = DRIVE_TIMEOUT_LIMP;
             else if (!strcmp(v, "damp")) o->tmode = DRIVE_TIMEOUT_DAMP;
@@ -160,16 +177,13 @@ static int parse(int argc, char **argv, opts_t *o)
             bus_only(o, a, "in-process no drive can time out: the firmware's side sends every drive a frame every "
                            "tick and nothing drops commands");
         } else if (!strcmp(a, "--drop-burst")) {
-            int n = -1; /* the whole value: T:L and nothing after */
-            if (sscanf(v, "%ld:%ld%n", &o->burst_t, &o->burst_len, &n) != 2 || n < 0 || v[n] != '\0' ||
-                !isdigit((unsigned char)v[0]) || o->burst_t < 0 || o->burst_len < 0)
-                return bad(a, v);
+            long f[2];
+            if (parse_fields(v, 2, 1000000000L, f) != 0) return bad(a, v);
+            o->burst_t = f[0], o->burst_len = f[1];
         } else if (!strcmp(a, "--fault")) {
-            int n = -1;
-            if (sscanf(v, "%ld:%d:%d%n", &o->fault_t, &o->fault_drive, &o->fault_code, &n) != 3 || n < 0 || v[n] != '\0' ||
-                !isdigit((unsigned char)v[0]) || o->fault_t < 0 || o->fault_drive < 1 || o->fault_drive > 2 ||
-                o->fault_code < 1 || o->fault_code > 255)
-                return bad(a, v);
+            long f[3];
+            if (parse_fields(v, 3, 1000000000L, f) != 0 || f[1] < 1 || f[1] > 2 || f[2] < 1 || f[2] > 255) return bad(a, v);
+            o->fault_t = f[0], o->fault_drive = (int)f[1], o->fault_code = (int)f[2];
         } else {
             fprintf(stderr, "biped-drives: unknown option '%s' (argument %d; see --help)\n", a, i);
             return 2;
@@ -297,7 +311,10 @@ static int world_end(world_t *w)
     if (!w->stop[0]) snprintf(w->stop, sizeof w->stop, "stopped by a signal at tick %ld", w->tick);
     sim_report_summary(&w->rep, &w->plant, w->stop);
     char err[300];
-    if (sim_report_close(&w->rep, err, sizeof err) != 0) fprintf(stderr, "biped-drives: %s\n", err);
+    if (sim_report_close(&w->rep, err, sizeof err) != 0) {
+        fprintf(stderr, "biped-drives: %s\n", err);
+        return 2; /* the log is incomplete: a failure, whatever the walk did */
+    }
     fflush(stdout);
     return w->fell;
 }

@@ -63,4 +63,23 @@ bad "$F" "--walk-at: bad value ''" --walk-at ''
 bad "$F" "--reenable-at: bad value 'x'" --reenable-at x
 bad "$F" "--lockstep-timeout-ms: bad value '0'" --lockstep-timeout-ms 0
 bad "$F" "--if: bad value ''" --if ''
+# the commands' shared number syntax (lineio_number): no hex, no blanks, no junk, exact field counts
+bad "$D" "--drop: bad value '0x0.1'" --in-process --drop 0x0.1
+bad "$D" "--ticks: bad value '0x10'" --in-process --ticks 0x10
+bad "$D" "--steps: bad value ' 5'" --in-process --steps ' 5'
+bad "$D" "--drop-burst: bad value '5:3:'" --in-process --drop-burst 5:3:
+bad "$D" "--drop-burst: bad value '5: 3'" --in-process --drop-burst '5: 3'
+bad "$D" "--fault: bad value ' 5:1:2'" --in-process --fault ' 5:1:2'
+bad "$D" "--fault: bad value '0x5:1:2'" --in-process --fault 0x5:1:2
+bad "$F" "--torque: bad value '0x1,2'" --torque 0x1,2
+bad "$F" "--torque: bad value '1, 2'" --torque '1, 2'
+bad "$F" "--torque: bad value 'inf,2'" --torque inf,2
+
+# 3. failed writes: the log and stdout (also after --help) are errors with a message, never exit 0
+"$D" --in-process --steps 2 --log /dev/full > /dev/null 2> "$T/err"; rc=$?
+[ $rc -ne 0 ] && grep -q "error writing the log" "$T/err" || { cat "$T/err"; fail "--log /dev/full: exit $rc"; }
+for p in "$D" "$F"; do
+    "$p" --help > /dev/full 2> "$T/err"; rc=$?
+    [ $rc -ne 0 ] && grep -q "cannot write standard output" "$T/err" || fail "$(basename "$p") --help >/dev/full: exit $rc"
+done
 echo "ok"

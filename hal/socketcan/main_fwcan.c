@@ -15,6 +15,7 @@
 #include "gaits.h"
 #include "hal.h"
 #include "hal_socketcan.h"
+#include "lineio.h"
 #include "outcheck.h"
 
 static const char USAGE[] =
@@ -67,12 +68,18 @@ static int whole(const char *v, long lo, long hi, long *out)
     return 0;
 }
 
-/* "A,B": two finite numbers with |x| < 500 N m and nothing else. */
+/* "A,B": two numbers in the commands' shared syntax (lineio_number) with |x| < 500 N m and
+ * nothing else. */
 static int torques(const char *v, double tq[2])
 {
-    int n = -1;
+    char buf[64];
+    const char *comma = strchr(v, ',');
+    if (comma == NULL || strchr(comma + 1, ',') != NULL || (size_t)(comma - v) >= sizeof buf) return -1;
+    memcpy(buf, v, (size_t)(comma - v));
+    buf[comma - v] = '\0';
     double a = 0.0, b = 0.0;
-    if (sscanf(v, "%lf,%lf%n", &a, &b, &n) != 2 || n < 0 || v[n] != '\0' || !(fabs(a) < 500) || !(fabs(b) < 500))
+    if (lineio_number(buf, &a) != LINEIO_OK || lineio_number(comma + 1, &b) != LINEIO_OK || !(fabs(a) < 500) ||
+        !(fabs(b) < 500))
         return -1;
     tq[0] = a, tq[1] = b;
     return 0;
@@ -145,7 +152,7 @@ int main(int argc, char **argv)
     int print = 0, test = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { fputs(USAGE, stdout); return 0; }
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { fputs(USAGE, stdout); return outcheck_exit("biped-fwcan", 0, 1); }
         else if (!strcmp(a, "--lockstep")) cfg.lockstep = true;
         else if (!strcmp(a, "--print")) print = 1;
         else if (!strcmp(a, "--test")) test = 1;
