@@ -126,7 +126,7 @@ help:
 	@echo "make bench      print the performance figures"
 	@echo "make firmware   build the MCU images"
 	@echo "make plots      walk 20 steps and write SVG plots + an animation to $(BUILD)/plots/"
-	@echo "make fuzz       run libFuzzer on every CAN decoder (60 s each)"
+	@echo "make fuzz       run libFuzzer on every parser (CAN frames, gait files, CSV logs, biped-model lines, options; 60 s each)"
 	@echo "make clean      remove $(BUILD)/"
 
 run: $(BUILD)/host/biped-sim

@@ -1,4 +1,4 @@
-# socketcan.mk - the SocketCAN backend (libhalcan.a), the controller-side program biped-fwcan, its tests, make fuzz
+# socketcan.mk - the SocketCAN backend (libhalcan.a), the controller-side program biped-fwcan, its tests
 # The Makefile's generic rules compile every .c into $(BUILD)/<variant>/obj; this links them.
 
 HALCAN_SRCS := $(sort $(filter-out hal/socketcan/main_%.c,$(wildcard hal/socketcan/*.c)))
@@ -17,21 +17,6 @@ $(eval $(call HALCAN_VARIANT,host))
 $(eval $(call HALCAN_VARIANT,asan))
 
 TEST_DEPS += $(BUILD)/host/biped-fwcan $(BUILD)/asan/biped-fwcan
-
-# --- make fuzz: libFuzzer on every decoder of bus bytes (tests/fuzz/fuzz_*.c) ---------
-FUZZ_SECS ?= 60
-FUZZ_SRCS := $(sort $(wildcard tests/fuzz/fuzz_*.c))
-FUZZ_BINS := $(patsubst tests/fuzz/%.c,$(BUILD)/fuzz/%,$(FUZZ_SRCS))
-FUZZ_LIB_SRCS := firmware/can_proto.c firmware/can_imu.c firmware/can_policy.c host_sim/drive.c
-FUZZ_CFLAGS := $(WARN) $(INC) $(HOST_DEFS) -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-$(BUILD)/fuzz/%: tests/fuzz/%.c $(FUZZ_LIB_SRCS)
-	@mkdir -p $(@D)
-	$(CLANG) $(FUZZ_CFLAGS) -o $@ $^ -lm
-.PHONY: fuzz fuzz-build
-fuzz-build: $(FUZZ_BINS)
-fuzz: $(FUZZ_BINS)
-	@for f in $(FUZZ_BINS); do echo "fuzz: $$f for $(FUZZ_SECS) s"; mkdir -p $(BUILD)/fuzz/corpus-$$(basename $$f); \
-	  $$f -max_total_time=$(FUZZ_SECS) -print_final_stats=1 $(BUILD)/fuzz/corpus-$$(basename $$f) || exit 1; done
 
 # make bench: bus load from the frames actually sent (and latency over vcan)
 .PHONY: bench-can

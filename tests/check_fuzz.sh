@@ -1,13 +1,15 @@
 #!/bin/sh
-# check_fuzz.sh - a few seconds of libFuzzer on the bus decoders (make fuzz runs 60 s each)
+# check_fuzz.sh - every libFuzzer target (bus decoders, gait files, CSV logs, biped-model lines, option values), a fixed number of runs each
 # SPDX-License-Identifier: MIT
+# make fuzz runs each for 60 s; this is the deterministic smoke: -runs=FUZZ_SMOKE_RUNS -seed=1 from the seed corpus.
 set -u
 BUILD=${BUILD:-build}
+RUNS=${FUZZ_SMOKE_RUNS:-20000}
+mkdir -p "$BUILD"
 make --no-print-directory -s BUILD="$BUILD" fuzz-build >"$BUILD/fuzz-build.log" 2>&1 || {
     if grep -q -i 'fuzzer' "$BUILD/fuzz-build.log" && grep -q -i 'cannot find\|not found' "$BUILD/fuzz-build.log"; then
         echo "check_fuzz: clang's libFuzzer runtime missing (libclang-rt-14-dev)"; exit 77; fi
     cat "$BUILD/fuzz-build.log"; exit 1; }
-for f in "$BUILD"/fuzz/fuzz_*; do
-    [ -x "$f" ] || continue
-    "$f" -max_total_time=3 -seed=1 2>&1 | tail -n 3 || { echo "check_fuzz: $f failed"; exit 1; }
-done
+BUILD="$BUILD" sh tests/fuzz/run.sh runs "$RUNS" && exit 0
+echo "check_fuzz: a target failed (above)"
+exit 1
