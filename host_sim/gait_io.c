@@ -43,13 +43,14 @@ int gait_validate(const gait_t *g, char *err, size_t n)
     return 0;
 }
 
-/* Parse one number token; 0 ok. */
+/* Parse one number token; 0 ok. Underflow (ERANGE with a tiny or subnormal value) is accepted,
+ * so every finite double gait_write_stream prints reads back. */
 static int parse_num(const char *tok, double *x)
 {
     char *end;
     errno = 0;
     *x = strtod(tok, &end);
-    return (end == tok || *end != '\0' || errno == ERANGE || !isfinite(*x)) ? -1 : 0;
+    return (end == tok || *end != '\0' || (errno == ERANGE && fabs(*x) > 1.0) || !isfinite(*x)) ? -1 : 0;
 }
 
 typedef struct {

@@ -7,6 +7,8 @@
 #                           operands libFuzzer learns from include addresses)
 # Per target: tests/fuzz/corpus/<target>/ the seeds (never written), tests/fuzz/<target>.dict a
 # dictionary, tests/fuzz/<target>.flags more libFuzzer flags ('#' lines are comments).
+# The line: executions (stat::number_of_executed_units), the last cov:/ft:/corp: libFuzzer printed, and
+# "of N edges", N the coverage counters it loaded (the parser's sources and the target's own code).
 # Exit 0 when every target ran without a crash, else 1 (a crashing input is kept in $BUILD/fuzz/crashes/).
 set -u
 BUILD=${BUILD:-build}
@@ -39,7 +41,9 @@ for src in tests/fuzz/fuzz_*.c; do
         "$work" "$seeds" >"$log" 2>&1
     rc=$?
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
-    cov=$(grep -E '^#[0-9]+.* cov: ' "$log" | tail -n 1 | sed -n 's/.* cov: \([0-9]*\) ft: \([0-9]*\) corp: \([0-9]*\).*/cov \1, ft \2, corpus \3/p')
+    edges=$(sed -n 's/^INFO: Loaded [0-9]* modules *(\([0-9]*\) inline 8-bit counters).*/\1/p' "$log" | head -n 1)
+    cov=$(grep -E '^#[0-9]+.* cov: ' "$log" | tail -n 1 |
+          sed -n "s/.* cov: \([0-9]*\) ft: \([0-9]*\) corp: \([0-9]*\).*/cov \1 of ${edges:-?} edges, ft \2, corpus \3/p")
     n=$((n + 1))
     if [ $rc -ne 0 ] || [ -z "$execs" ] || [ "$execs" = 0 ]; then
         bad=1
@@ -47,7 +51,8 @@ for src in tests/fuzz/fuzz_*.c; do
         grep -E 'invariant failed|ERROR: |SUMMARY: |Test unit written' "$log" | head -n 8 | sed 's/^/    | /'
         tail -n 5 "$log" | sed 's/^/    | /'
     else
-        echo "fuzz: $name: $execs executions ($mode $amount), ${cov:-cov ?}, 0 crashes"
+        if [ "$mode" = time ]; then how="in $amount s"; else how="(-runs=$amount -seed=1)"; fi
+        echo "fuzz: $name: $execs executions $how, ${cov:-cov ?}, 0 crashes"
     fi
 done
 [ $n -gt 0 ] || { echo "fuzz: no target in tests/fuzz/"; exit 1; }
