@@ -9,9 +9,9 @@
 #include "../../host_sim/lineio.h"
 
 /*
- * Input: the bytes of a biped-model input stream, read with a few field-count limits and
- * message buffers (biped-model's 6 and 8 numbers, a range, limits past LINEIO_MAX_FIELDS;
- * no buffer, 1, 7 and LINEIO_WHY_LEN bytes). Invariants:
+ * Input: the bytes of a biped-model input stream, read twice with lineio_next and each line
+ * parsed with a few field-count limits and message buffers (biped-model's 6 and 8 numbers,
+ * a range, limits past LINEIO_MAX_FIELDS; no buffer, 1, 7 and LINEIO_WHY_LEN bytes). Invariants:
  *  - lineio_parse: a record has n_min..min(n_max, LINEIO_MAX_FIELDS) fields, each the whole
  *    of a blank-separated token, finite, equal to strtod of the token; nothing is written
  *    past the fields it may fill nor past why_len; SKIP only for a blank or '#' line; an
@@ -36,6 +36,7 @@ typedef struct {
 static const cfg_t CFGS[] = {
     {8, 8, LINEIO_WHY_LEN}, {6, 6, 7}, {0, LINEIO_MAX_FIELDS + 5, LINEIO_WHY_LEN}, {2, 4, 1}, {1, 3, 0},
 };
+#define N_CFGS (sizeof CFGS / sizeof CFGS[0])
 
 typedef struct {
     lineio_status_t st;
@@ -220,7 +221,7 @@ static void check_print(const result_t *r)
 }
 
 /* lineio_next over the whole input against a line-by-line model. */
-static void check_stream(FILE *f, const uint8_t *data, size_t size, const cfg_t *c)
+static void check_stream(FILE *f, const uint8_t *data, size_t size, const cfg_t *c, int every_cfg)
 {
     static char line[LINEIO_MAX_LINE + 1];
     rewind(f);
@@ -254,6 +255,12 @@ static void check_stream(FILE *f, const uint8_t *data, size_t size, const cfg_t 
                 run_parse(line, c, &want);
                 check_parse(line, c, &want);
                 if (want.st == LINEIO_OK) check_print(&want);
+                for (size_t k = 0; every_cfg && k < N_CFGS; k++) {
+                    static result_t other;
+                    run_parse(line, &CFGS[k], &other);
+                    check_parse(line, &CFGS[k], &other);
+                    if (other.st == LINEIO_OK) check_print(&other);
+                }
             }
             off += len + (nl ? 1 : 0);
             if (want.st != LINEIO_SKIP) break;
@@ -285,7 +292,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     FILE *f = size ? fmemopen((void *)(uintptr_t)data, size, "r") : fopen("/dev/null", "r");
     FUZZ_CHECK(f != NULL);
-    for (size_t i = 0; i < sizeof CFGS / sizeof CFGS[0]; i++) check_stream(f, data, size, &CFGS[i]);
+    /* the stream twice (the reading does not depend on the limits); every line parsed with every CFGS */
+    check_stream(f, data, size, &CFGS[0], 1);
+    check_stream(f, data, size, &CFGS[1], 0);
     fclose(f);
     return 0;
 }
