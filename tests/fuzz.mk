@@ -1,14 +1,14 @@
 # fuzz.mk - libFuzzer targets for every parser of outside input (tests/fuzz/fuzz_*.c): make fuzz, make fuzz-build
 # Each target links its own list of library sources, compiled here with the fuzzer's coverage
-# and ASan + UBSan; tests/fuzz/run.sh runs them (make fuzz: 60 s each; tests/check_fuzz.sh: a fixed run count).
+# and ASan + UBSan (the target itself with the sanitizers only); tests/fuzz/run.sh runs them (make fuzz: 60 s each; tests/check_fuzz.sh: a fixed run count).
 
 FUZZ_SECS  ?= 60
 FUZZ_SRCS  := $(sort $(wildcard tests/fuzz/fuzz_*.c))
 FUZZ_NAMES := $(patsubst tests/fuzz/%.c,%,$(FUZZ_SRCS))
 FUZZ_BINS  := $(addprefix $(BUILD)/fuzz/,$(FUZZ_NAMES))
 FUZZ_OBJ   := $(BUILD)/fuzz/obj
-FUZZ_CFLAGS  := $(WARN) $(INC) $(HOST_DEFS) -O1 -g -MMD -MP -fno-omit-frame-pointer \
-                -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fsanitize=float-divide-by-zero
+FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize=float-divide-by-zero
+FUZZ_CFLAGS  := $(WARN) $(INC) $(HOST_DEFS) -O1 -g -MMD -MP -fno-omit-frame-pointer $(FUZZ_SAN)
 FUZZ_LDFLAGS := -fsanitize=fuzzer,address,undefined
 
 # what each target parses, and the sources that takes
@@ -22,7 +22,12 @@ FUZZ_LIB_fuzz_optval  := host_sim/optval.c
 # optval_num_or_exit exits on a bad value: the target catches exit() to check what it printed
 FUZZ_LDFLAGS_fuzz_optval := -Wl,--wrap=exit
 
+# the parsers with libFuzzer's coverage; the targets' own checks without it (no feedback from
+# them, and their byte loops stay fast), both with the sanitizers
 $(FUZZ_OBJ)/%.o: %.c
+	@mkdir -p $(@D)
+	$(CLANG) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+$(FUZZ_OBJ)/tests/fuzz/%.o: tests/fuzz/%.c
 	@mkdir -p $(@D)
 	$(CLANG) $(FUZZ_CFLAGS) -c $< -o $@
 

@@ -100,11 +100,13 @@ static void check_round_trip(const gait_t *g, const char *text)
     size_t n = strnlen(text, sizeof comment - 1);
     memcpy(comment, text, n);
     comment[n] = '\0';
-    FILE *f = fmemopen(file, sizeof file, "w");
+    static FILE *f; /* kept open: no allocation per call */
+    if (f == NULL) f = fmemopen(file, sizeof file, "w");
     FUZZ_CHECK(f != NULL);
+    rewind(f);
     FUZZ_CHECK(gait_write_stream(f, g, comment) == 0);
+    FUZZ_CHECK(fflush(f) == 0 && !ferror(f));
     const long len = ftell(f);
-    FUZZ_CHECK(fclose(f) == 0);
     FUZZ_CHECK(len > 0 && (size_t)len < sizeof file);
     file[len] = '\0';
     gait_t back;

@@ -206,11 +206,13 @@ static void check_parse(const char *line, const cfg_t *c, const result_t *r)
 static void check_print(const result_t *r)
 {
     static char text[LINEIO_MAX_FIELDS * 32 + 8];
-    FILE *f = fmemopen(text, sizeof text, "w");
+    static FILE *f; /* kept open: no allocation per call */
+    if (f == NULL) f = fmemopen(text, sizeof text, "w");
     FUZZ_CHECK(f != NULL);
+    rewind(f);
     lineio_print(f, r->out, r->n_got);
+    FUZZ_CHECK(fflush(f) == 0 && !ferror(f));
     const long len = ftell(f);
-    FUZZ_CHECK(fclose(f) == 0);
     FUZZ_CHECK(len > 0 && (size_t)len < sizeof text && text[len - 1] == '\n');
     text[len] = '\0';
     double back[LINEIO_MAX_FIELDS];
