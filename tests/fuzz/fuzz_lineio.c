@@ -255,13 +255,15 @@ static void check_stream(FILE *f, const uint8_t *data, size_t size, const cfg_t 
                 memcpy(line, data + off, len);
                 line[len] = '\0';
                 run_parse(line, c, &want);
-                check_parse(line, c, &want);
-                if (want.st == LINEIO_OK) check_print(&want);
-                for (size_t k = 0; every_cfg && k < N_CFGS; k++) {
+                for (size_t k = 0; every_cfg && k < N_CFGS; k++) { /* the line's checks, once */
                     static result_t other;
-                    run_parse(line, &CFGS[k], &other);
-                    check_parse(line, &CFGS[k], &other);
-                    if (other.st == LINEIO_OK) check_print(&other);
+                    const result_t *res = &want;
+                    if (&CFGS[k] != c) {
+                        run_parse(line, &CFGS[k], &other);
+                        res = &other;
+                    }
+                    check_parse(line, &CFGS[k], res);
+                    if (res->st == LINEIO_OK) check_print(res);
                 }
             }
             off += len + (nl ? 1 : 0);
@@ -294,7 +296,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     FILE *f = size ? fmemopen((void *)(uintptr_t)data, size, "r") : fopen("/dev/null", "r");
     FUZZ_CHECK(f != NULL);
-    /* the stream twice (the reading does not depend on the limits); every line parsed with every CFGS */
+    /* the stream twice (the reading does not depend on the limits); every line checked with every CFGS in the first */
     check_stream(f, data, size, &CFGS[0], 1);
     check_stream(f, data, size, &CFGS[1], 0);
     fclose(f);
