@@ -1,6 +1,7 @@
 # fuzz.mk - libFuzzer targets for every parser of outside input (tests/fuzz/fuzz_*.c): make fuzz, make fuzz-build
 # Each target links its own list of library sources, compiled here with the fuzzer's coverage
-# and ASan + UBSan (the target itself with the sanitizers only); tests/fuzz/run.sh runs them (make fuzz: 60 s each; tests/check_fuzz.sh: a fixed run count).
+# and ASan + UBSan (the target itself with the sanitizers only); tests/fuzz/run.sh runs them
+# (make fuzz: 60 s each; tests/check_fuzz.sh: a fixed run count).
 
 FUZZ_SECS  ?= 60
 FUZZ_SRCS  := $(sort $(wildcard tests/fuzz/fuzz_*.c))

@@ -8,7 +8,8 @@
 # Per target: tests/fuzz/corpus/<target>/ the seeds (never written), tests/fuzz/<target>.dict a
 # dictionary, tests/fuzz/<target>.flags more libFuzzer flags ('#' lines are comments).
 # The line: executions (stat::number_of_executed_units), the last cov:/ft:/corp: libFuzzer printed, and
-# "of N edges", N the coverage counters it loaded (the parser's sources and the target's own code).
+# "of N edges", N the coverage counters it loaded (the parser's sources; tests/fuzz.mk leaves the target's
+# own checks uninstrumented).
 # Exit 0 when every target ran without a crash, else 1 (a crashing input is kept in $BUILD/fuzz/crashes/).
 set -u
 BUILD=${BUILD:-build}
