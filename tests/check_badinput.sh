@@ -75,7 +75,7 @@ expect 2 "--steps: ' 5' is not a whole number" "biped-sim --steps ' 5'" -- "$S" 
 expect 2 "--steps: '5 ' is not a whole number" "biped-sim --steps '5 '" -- "$S" --steps '5 '
 expect 2 "--steps: '' is not a whole number" "biped-sim --steps ''" -- "$S" --steps ''
 expect 2 "--kp: 'infinity' is not a number in \[0, 10000\]" "biped-sim --kp infinity" -- "$S" --kp infinity
-expect 2 "--g: 'nan' is not a number in \[0.1, 100\]" "biped-sim --g nan" -- "$S" --g nan
+expect 2 "--g: 'nan' is not a number in \[0.1, 15.75\]" "biped-sim --g nan" -- "$S" --g nan
 expect 2 "--steps: '\\\\x1b\[2J' is not" "biped-sim: control bytes in a value escaped" -- "$S" --steps "$(printf '\033[2J')"
 mkfifo "$TMP/fifo.gait"
 expect 2 "fifo.gait: not a regular file \(a FIFO\)" "biped-sim --gait FIFO" -- "$S" --gait "$TMP/fifo.gait" --steps 1

@@ -11,14 +11,23 @@ fail() { echo "FAIL: $*"; exit 1; }
 run() { "$@" > "$T/out" 2> "$T/err"; rc=$?; }
 
 # 1. A gait file's dtheta1_minus fact that is not its orbit's rate: both tools refuse, naming both numbers
+# a fact beyond any walking rate: the reader refuses it (both commands), naming the line and range
 sed 's/^dtheta1_minus .*/dtheta1_minus 100/' host_sim/gaits/default.gait > "$T/fact100.gait"
 run "$SIM" --gait "$T/fact100.gait" --steps 1 --quiet
-[ $rc -eq 2 ] || { cat "$T/err"; fail "fact 100: biped-sim exit $rc, want 2"; }
-grep -q "fact100.gait': the file's fact dtheta1_minus 100 rad/s is not the rate of its periodic orbit, 1.8413 rad/s at g = 9.81 (they must agree within 0.1 %)" "$T/err" \
-    || { cat "$T/err"; fail "fact 100: biped-sim message"; }
+[ $rc -eq 2 ] && grep -q "fact100.gait:[0-9]*: dtheta1_minus 100 outside \[-32, 32\] rad/s" "$T/err" \
+    || { cat "$T/err"; fail "fact 100: biped-sim exit $rc, want 2 and the range"; }
 run "$GAIT" --check "$T/fact100.gait" --header -
-[ $rc -eq 1 ] && grep -q "fact100.gait: the file's fact dtheta1_minus 100 rad/s is not the rate of its periodic orbit" "$T/err" \
-    || { cat "$T/err"; fail "fact 100: biped-gait --check exit $rc, want 1 and the message"; }
+[ $rc -eq 1 ] && grep -q "fact100.gait:[0-9]*: dtheta1_minus 100 outside \[-32, 32\] rad/s" "$T/err" \
+    || { cat "$T/err"; fail "fact 100: biped-gait --check exit $rc, want 1 and the range"; }
+# a fact in range that is not the gait's orbit: refused by both, naming both rates
+sed 's/^dtheta1_minus .*/dtheta1_minus 5/' host_sim/gaits/default.gait > "$T/fact5.gait"
+run "$SIM" --gait "$T/fact5.gait" --steps 1 --quiet
+[ $rc -eq 2 ] || { cat "$T/err"; fail "fact 5: biped-sim exit $rc, want 2"; }
+grep -q "fact5.gait': the file's fact dtheta1_minus 5 rad/s is not the rate of its periodic orbit, 1.8413 rad/s at g = 9.81 (they must agree within 0.1 %)" "$T/err" \
+    || { cat "$T/err"; fail "fact 5: biped-sim message"; }
+run "$GAIT" --check "$T/fact5.gait" --header -
+[ $rc -eq 1 ] && grep -q "fact5.gait: the file's fact dtheta1_minus 5 rad/s is not the rate of its periodic orbit" "$T/err" \
+    || { cat "$T/err"; fail "fact 5: biped-gait --check exit $rc, want 1 and the message"; }
 # the committed file's fact, and one rounded to 4 digits, agree: the same walk
 sed 's/^dtheta1_minus .*/dtheta1_minus 1.8413/' host_sim/gaits/default.gait > "$T/fact4.gait"
 "$SIM" --gait host_sim/gaits/default.gait --steps 3 > "$T/a" 2>&1 || { cat "$T/a"; fail "default.gait refused"; }
