@@ -384,7 +384,7 @@ ctl_err_t ctl_law_fast(const ctl_prep_t *p, bool coriolis, const ctl_state_t *x,
     /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3), Q.20: c^2 from the Q2.28 cosines x 4 (Q.30,
      * exact; |.| <= 2^30 + 12): Q.60 -> Q.28 (fx_mulhr, 1/2 LSB); -p (Q7.24) x c^2 (Q.28) =
      * Q.52 -> Q.20, accumulated on p0 in Q.20 (ctl_prepare; each term < 2^27: no wrap).
-     * For any q det lies in [p0 - p12 - p13, p0] (default model: [50.8, 97.7], model-notes). */
+     * For any q det lies in [p0 - p12 - p13, p0] (default model: [50.8, 97.7], docs/model.md). */
     const int32_t c12x = td.c12 * 4, c13x = td.c13 * 4; /* Q.30 */
     const int32_t c12sq = fx_mulhr(c12x, c12x), c13sq = fx_mulhr(c13x, c13x);
     const int32_t det = fx_mlahr(fx_mlahr(p->p0_q20, p->np12, c12sq), p->np13, c13sq); /* Q.20 */

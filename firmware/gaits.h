@@ -5,7 +5,7 @@
 
 #include "gait.h"
 
-/* The book gait (model-notes.md, reference gait 1, degree 5) and the default gait. */
+/* The book gait (docs/model.md, reference gait 1, degree 5) and the default gait. */
 extern const gait_fx_t GAIT_BOOK, GAIT_DEFAULT;
 
 #endif /* GAITS_H */

@@ -19,7 +19,7 @@ static void usage(FILE *f)
             "  start (the book gait): deterministic. Or write the book gait, or analyse a gait file.\n"
             "modes:\n"
             "  (default)          optimise; writes --out and --header\n"
-            "  --book             write the book gait of model-notes.md (exact Bezier form)\n"
+            "  --book             write the book gait of docs/model.md (exact Bezier form)\n"
             "  --check FILE       analyse FILE (zero dynamics, constraints); with --header also generate\n"
             "options:\n"
             "  --degree M         Bezier degree 4..6 (default 5; optimise only)\n"
@@ -161,7 +161,7 @@ int main(int argc, char **argv)
         if (!book) fill_facts(&g, &z, cfg.p.g_m_s2);
         char comment[700];
         snprintf(comment, sizeof comment, "%s gait, written by: %s\n%s", name, cmdline,
-                 book ? "model-notes.md gait 1 (polynomials in theta1) converted exactly to Bezier; not hybrid invariant"
+                 book ? "docs/model.md gait 1 (polynomials in theta1) converted exactly to Bezier; not hybrid invariant"
                       : "designed by the optimiser of host_sim/gait_opt.c (docs/gait.md)");
         if (gait_write(out, &g, comment, err, sizeof err) != 0) {
             fprintf(stderr, "biped-gait: %s\n", err);

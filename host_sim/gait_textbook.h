@@ -1,11 +1,11 @@
-/* gait_textbook.h - the textbook example gait of model-notes.md, converted exactly to Bezier form */
+/* gait_textbook.h - the textbook example gait of docs/model.md, converted exactly to Bezier form */
 /* SPDX-License-Identifier: MIT */
 #ifndef GAIT_TEXTBOOK_H
 #define GAIT_TEXTBOOK_H
 
 #include "gait.h"
 
-/* Published coefficients (a01 a11 a21 a31 a02 a12 a22 a32) of model-notes.md, gait 1:
+/* Published coefficients (a01 a11 a21 a31 a02 a12 a22 a32) of docs/model.md, reference gait 1:
  * theta3 = a01 + a11 t + a21 t^2 + a31 t^3,
  * theta2 = -t + (a02 + a12 t + a22 t^2 + a32 t^3)(t^2 - t1d^2), t = theta1, t1d = pi/8. */
 extern const double GAIT_BOOK_A[8];

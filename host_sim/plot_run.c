@@ -249,7 +249,7 @@ void plot_draw_summary(svg_t *s, const plot_run_t *r)
     svg_text(s, 12, 34, 12, "start", NULL, "%s", r->summary2);
 }
 
-/* World positions (x forward, z up) from the stance foot and the absolute angles (model-notes.md). */
+/* World positions (x forward, z up) from the stance foot and the absolute angles (docs/model.md). */
 void plot_pose(const plot_frame_t *f, double r_m, double l_m, plot_pose_t *p)
 {
     p->hx = f->sx + r_m * sin(f->th[0]), p->hz = r_m * cos(f->th[0]);

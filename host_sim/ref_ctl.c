@@ -169,7 +169,7 @@ void ref_ctl_decoupling(const ref_gait_t *g, const ref_ctl_cfg_t *cfg, const ref
     decoupling(cfg, q, dq, bt, bs, sp, lglfh, lf2h);
 }
 
-/* One output's feedback v from (y, dy): PD or the finite-time law of model-notes.md. */
+/* One output's feedback v from (y, dy): PD or the finite-time law of docs/model.md's reference gait 1. */
 static ref_real_t feedback(const ref_ctl_cfg_t *cfg, ref_real_t y, ref_real_t dy)
 {
 #ifndef REF_CTL_NO_FINITE_TIME

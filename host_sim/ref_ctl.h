@@ -12,7 +12,7 @@
  * the model's D (eq 3), C dq (eq 4), G (eq 5), B (eq 6) and solve of D x = b. A test
  * checks that copy against model/.
  *
- * The finite-time feedback of model-notes.md needs pow(); it is compiled unless
+ * The finite-time feedback (docs/model.md, reference gait 1) needs pow(); it is compiled unless
  * -DREF_CTL_NO_FINITE_TIME (then only sin/cos are used, and REF_FB_FINITE_TIME
  * falls back to PD).
  *
@@ -49,7 +49,7 @@ typedef enum {
 
 typedef enum {
     REF_FB_PD = 0,         /* v = -Kp y - Kd dy */
-    REF_FB_FINITE_TIME = 1 /* v = eps^-2 psi(y, eps dy), model-notes.md */
+    REF_FB_FINITE_TIME = 1 /* v = eps^-2 psi(y, eps dy), docs/model.md */
 } ref_fb_t;
 
 typedef struct {

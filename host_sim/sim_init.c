@@ -12,7 +12,7 @@
 #include "gaits.h"
 #include "ref_ctl.h"
 
-/* model-notes.md, reference gait 1 (g0 = 9.8, finite-time law): the published pre-impact state */
+/* docs/model.md, reference gait 1 (g0 = 9.8, finite-time law): the published pre-impact state */
 static const double BOOK_Q_MINUS_RAD[3] = {0.39269908169872414, -0.39269908169872414, 0.49647};
 static const double BOOK_DQ_MINUS_RAD_S[3] = {1.5499, -2.03162, -0.43151};
 

@@ -18,7 +18,7 @@
  *   "book":    fx = GAIT_BOOK, g = gait_book() (host_sim/gait_textbook.h);
  *   else a .gait file (docs/gait.md) read by gait_read, fx = gait_to_fx(g).
  * is_book: the name is "book" (or the file's `name` is book): a gait defined with the
- * theta impact rule at pi/8 (model-notes.md).
+ * theta impact rule at pi/8 (docs/model.md, reference gaits).
  */
 typedef struct {
     gait_t g;
@@ -36,7 +36,7 @@ void sim_gait_from_fx(const gait_fx_t *fx, gait_t *out);
 /*
  * The documented initial state (docs/walking.md), leg A in stance at x = 0, t = 0:
  *  - the book gait: the impact map (eqs 7-8) applied to the published pre-impact state
- *    q- = (pi/8, -pi/8, 0.49647), dq- = (1.5499, -2.03162, -0.43151) (model-notes.md);
+ *    q- = (pi/8, -pi/8, 0.49647), dq- = (1.5499, -2.03162, -0.43151) (docs/model.md);
  *  - any other gait: its periodic orbit of the hybrid zero dynamics. Pre-impact state on
  *    the constraint surface at s = 1: q- = (theta1-, b_swing(1), b_torso(1)),
  *    dq- = (1, b_swing'(1) s', b_torso'(1) s') dtheta1-, s' = 1 / (theta1- - theta1+),

@@ -8,7 +8,7 @@
 /*
  * Notation. Every value is a signed 32-bit integer x read as x * 2^-f ("Qi.f"):
  * i integer bits, f fraction bits, i + f = 31, plus the sign bit. So q2_29_t spans
- * [-4, 4 - 2^-29] with an LSB of 2^-29 = 1.86e-9. (This is model-notes.md's notation;
+ * [-4, 4 - 2^-29] with an LSB of 2^-29 = 1.86e-9. (The notation of docs/model.md "Fixed-point ranges";
  * libfixmath's Q16.16 counts the sign among the integer bits, ours does not.)
  *
  * Rules for every function in this header (each one restates what it adds):

@@ -4,7 +4,7 @@
 #define MODEL_H
 
 /*
- * Conventions (the one place they are written down; see docs/ and model-notes.md):
+ * Conventions (the one place in the code they are written down; docs/model.md "Conventions"):
  *  - q = (theta1, theta2, theta3): theta1 the STANCE leg, theta2 the SWING leg,
  *    theta3 the torso. (The paper's notation list swaps theta1 and theta2; its
  *    matrices need this order.)

@@ -5,7 +5,7 @@
 #include "model.h"
 
 /*
- * Geometry (model.h, model-notes.md), stance foot at the origin, x forward, z up:
+ * Geometry (model.h, docs/model.md "Conventions"), stance foot at the origin, x forward, z up:
  *   stance-leg mass m  at (r/2)(sin t1, cos t1)
  *   hip mass MH        at r (sin t1, cos t1)
  *   torso mass MT      at hip + l (sin t3, cos t3)

@@ -8,7 +8,7 @@ fails=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 ok() { echo "ok: $*"; }
 
-# Point-mass geometry of model-notes.md, written out in awk: stance leg m at (r/2)(s1,c1),
+# Point-mass geometry of docs/model.md "Conventions", written out in awk: stance leg m at (r/2)(s1,c1),
 # hip MH at r(s1,c1), torso MT at hip + l(s3,c3), swing leg m at hip - (r/2)(s2,c2).
 # Velocities differentiated by hand. H about (px, pz) = sum m [(z-pz) vx - (x-px) vz].
 AWK_MODEL='

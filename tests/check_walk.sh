@@ -57,7 +57,7 @@ for mode in contact free; do
     done
 done
 
-# 4) the book gait, PD, theta rule at pi/8, g = 9.8, firmware at 1 kHz vs model-notes.md's
+# 4) the book gait, PD, theta rule at pi/8, g = 9.8, firmware at 1 kHz vs docs/model.md's
 # figures dth1- = 1.5525 rad/s, period 1.1085 s, speed 0.690 m/s, both tick modes: dth1- and
 # period within 0.5 % (the brief's tolerance), speed within 0.6 %. Measured: contact +0.04 %,
 # -0.41 %, +0.47 %; free +0.05 %, -0.47 %, +0.52 % (hence 0.6 % for the speed). The period's

@@ -159,7 +159,7 @@ static void test_bezier_derivatives_saturate_out_of_range(void **state)
     assert_int_equal(b.d2b_ds2_rad, INT32_MAX);
 }
 
-/* The book gait's Bezier header against the polynomials of model-notes.md, evaluated
+/* The book gait's Bezier header against the polynomials of docs/model.md, evaluated
  * here in theta1 directly (an independent derivation of the same curve). Tolerance: 13
  * coefficients each rounded to 1/2 LSB of Q2.29 plus the evaluation bounds above. */
 static void test_book_gait_header_equals_book_polynomials(void **state)

@@ -79,7 +79,7 @@ static void random_state(const ref_gait_t *rg, q2_29_t qf[3], q5_26_t dqf[3], do
  * fixed-point model (D, C dq + G: a few LSB of Q6.25 / Q9.22, about 1e-6 N m; the
  * solve to Q8.23 adds 1.2e-7 rad/s^2), (2) the Bezier rounding (a few LSB, measured in
  * test_ctl_bezier) and (3) the ds/dtheta1 constant, rounded to Q5.26 (relative 1e-8).
- * Propagated through (Lg Lf h)^-1 (entries <= 5 near the gait, model-notes.md) and
+ * Propagated through (Lg Lf h)^-1 (entries <= 5 near the gait, docs/model.md) and
  * |v - Lf^2 h| <= ~60, each contributes a few 1e-6 to 1e-5 N m; we allow 2e-4 N m
  * (840 LSB of Q9.22, 3e-6 of u_max; measured worst about 2e-5). y: 16 LSB of Q2.29;
  * dy: 1e-6 rad/s.
@@ -238,7 +238,7 @@ static void test_singular_decoupling_is_reported_and_gives_zero_torque(void **st
     assert_int_equal(out.u_nm[0], 0);
     assert_int_equal(out.u_nm[1], 0);
     assert_int_equal(ctl_ctc(&g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_ESINGULAR);
-    /* on the book gait the same state is far from singular: det in model-notes' range */
+    /* on the book gait the same state is far from singular: det in the range of docs/model.md */
     assert_int_equal(ctl_hzd(&GAIT_BOOK, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out), CTL_OK);
     assert_true(out.det_lglfh * P26 > -0.7 && out.det_lglfh * P26 < -0.3);
 }

@@ -1,4 +1,4 @@
-/* test_gait_book.c - the book gait's Bezier form equals the published polynomials of model-notes.md */
+/* test_gait_book.c - the book gait's Bezier form equals the published polynomials of docs/model.md */
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <setjmp.h>
@@ -11,7 +11,7 @@
 #include "gait_textbook.h"
 #include "ref_ctl.h"
 
-/* The published outputs, evaluated directly from model-notes.md (independent of the
+/* The published outputs, evaluated directly from docs/model.md (independent of the
  * conversion): a = (0.512, 0.073, 0.035, -0.819, -2.27, 3.26, 3.11, 1.89). */
 static double poly_torso(double t) { return 0.512 + 0.073 * t + 0.035 * t * t - 0.819 * t * t * t; }
 static double poly_swing(double t)

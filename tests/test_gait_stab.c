@@ -77,7 +77,7 @@ static void test_default_gait_is_stable(void **state)
     assert_true(fabs(rho - z.delta2) < 0.02);
 }
 
-/* Published (model-notes.md, g = 9.8, theta rule at pi/8, continuous-time control). */
+/* Published (docs/model.md reference gaits, g = 9.8, theta rule at pi/8, continuous-time control). */
 static void book_fixed_point(ref_fb_t fb, double dth1_pub, double period_pub)
 {
     gait_t g;

@@ -24,7 +24,7 @@ static void random_state(double q[3], double dq[3])
 }
 
 /* ---- independent reference: the point masses straight from the geometry ------------
- * (model-notes.md): stance leg m at (r/2)(s1, c1), hip MH at r(s1, c1), torso MT at
+ * (docs/model.md): stance leg m at (r/2)(s1, c1), hip MH at r(s1, c1), torso MT at
  * hip + l(s3, c3), swing leg m at hip - (r/2)(s2, c2). Written here without model.h's
  * functions; Jacobians by central differences. */
 #define NMASS 4
@@ -200,7 +200,7 @@ static void test_C_is_christoffel_form_of_D(void **state)
 }
 
 /* D symmetric positive definite on a 25^3 grid of q over [-pi, pi]^3 (leading minors
- * > 0), and det D within model-notes.md's published range [50.8, 97.7] for the defaults
+ * > 0), and det D within docs/model.md's range [50.8, 97.7] for the defaults
  * (analytically 97.65625 - 15.625 c12^2 - 31.25 c13^2 in [50.78, 97.66]). */
 static void test_D_symmetric_positive_definite_on_grid(void **state)
 {

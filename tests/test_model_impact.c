@@ -31,7 +31,7 @@ static const model_params_t *params_set(int k)
     return k == 0 ? &MODEL_PARAMS_DEFAULT : &odd;
 }
 
-/* Reference linear momentum of the point masses (geometry of model-notes.md written out
+/* Reference linear momentum of the point masses (geometry of docs/model.md "Conventions" written out
  * here, velocities by differentiating by hand), stance foot fixed. */
 static void ref_momentum(const model_params_t *p, const double q[3], const double dq[3], double P[2])
 {
@@ -131,7 +131,7 @@ static void test_kinetic_energy_never_increases_and_q_relabelled(void **state)
     printf("T+/T- over 10000 random impacts: [%.4f, %.4f]\n", min_ratio, max_ratio);
 }
 
-/* The book gait's pre-impact state (model-notes.md, g0 = 9.8): theta1 = pi/8 = -theta2,
+/* The book gait's pre-impact state (docs/model.md reference gait 1, g0 = 9.8): theta1 = pi/8 = -theta2,
  * (theta3, dtheta1, dtheta2, dtheta3) = (0.49647, 1.5499, -2.03162, -0.43151).
  * Plausible means: the ground pushes (Fz > 0) inside a friction cone of mu = 1, the new
  * swing foot moves up, the walker keeps moving forward (dtheta1+ > 0, hip vx > 0),

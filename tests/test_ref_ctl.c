@@ -116,7 +116,7 @@ static void test_decoupling_gives_yddot_equal_v(void **state)
             assert_int_equal(ref_ctl_step(&g, &c, q, dq, u, &o), 0);
             model_qddot(&MODEL_PARAMS_DEFAULT, q, dq, u, ddq);
             yddot_fd(&g, &c, q, dq, ddq, ydd);
-            /* the expected v, written out from the formulas of docs/controller.md and model-notes.md */
+            /* the expected v, written out from the formulas of docs/controller.md and docs/model.md */
             double v[2];
             for (int k = 0; k < 2; k++) {
                 const double y = o.y_rad[k], yd = o.dy_rad_s[k];

@@ -22,7 +22,7 @@
  *  - bxcan_send(): one classical frame (11-bit ID, DLC <= 8) into a free transmit mailbox;
  *    never waits; BXCAN_EFULL when all three are busy.
  *  - bxcan_receive(): pops one frame from FIFO0 if there is one; never waits.
- * Protocol (IDs, payloads): /work/shared/docs/can-motor-protocol.md.
+ * Protocol (IDs, payloads): docs/can.md, "The drive protocol" and "Frames".
  */
 
 

@@ -91,7 +91,7 @@ typedef struct {
                                     the host's policy and the simulated drives both get it */
 } hal_sim_config_t;
 
-/* The "book" gait's fixed-point pre-impact state (model-notes.md, g0 = 9.8 figures). */
+/* The "book" gait's fixed-point pre-impact state (docs/model.md, reference gait 1, g0 = 9.8 figures). */
 #define HAL_SIM_BOOK_Q_MINUS {0.39269908169872414, -0.39269908169872414, 0.49647}
 #define HAL_SIM_BOOK_DQ_MINUS {1.5499, -2.03162, -0.43151}
 
