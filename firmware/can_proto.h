@@ -9,7 +9,7 @@
 #include "../model/fx.h"
 
 /*
- * Classical CAN 2.0A, 8-byte frames (docs/can.md, can-motor-protocol.md). Pure: no OS,
+ * Classical CAN 2.0A, 8-byte frames (docs/can.md, "The drive protocol"). Pure: no OS,
  * no floating point, no allocation; every function is constant time and cannot fail
  * unless it returns a code.
  *

@@ -13,7 +13,7 @@
 #include "can_imu.h"
 #include "can_proto.h"
 
-/* The ranges of the published vectors (can-motor-protocol.md): p +-12.5, v +-50,
+/* The ranges of the published vectors (docs/can.md, "The drive protocol"): p +-12.5, v +-50,
  * kp 0..500, kd 0..5, t +-18. */
 static const can_ranges_t VEC = {
     .p_min_rad = FX_Q5_26(-12.5), .p_max_rad = FX_Q5_26(12.5),
