@@ -6,9 +6,9 @@
 #     from them are stated in docs/model.md, docs/can.md and docs/mcu-emulation.md);
 #  2. an absolute filesystem path not on the allow-list below;
 #  3. a `../` path that leaves the repository (resolved from the file's directory; one that does
-#     not exist there must not leave the repository from the root either, e.g. `../shared/x`);
+#     not exist there must not leave the repository from the root either: a sibling of the checkout);
 #  4. a relative Markdown link in README.md or docs/*.md whose file (or `#anchor` heading) does
-#     not exist, and a mention of docs/NAME.md anywhere that names no file.
+#     not exist, and a mention of docs/<name>.md anywhere that names no file.
 # Files: `git ls-files` (without git: every file outside build/ and .git).
 set -u
 cd "$(dirname "$0")/.." || exit 2
@@ -28,7 +28,7 @@ NOTES='model-note[s]|can-motor-protoco[l]|mcu-build-and-emulatio[n]|vcan-in-a-v[
 xargs grep -nIiE "$NOTES" <"$tmp/files" 2>/dev/null \
     | sed 's/^\([^:]*:[0-9]*\):.*/\1: names a notes file outside the repository/' >>"$tmp/bad"
 
-# 2. absolute paths. A candidate is /name/... after the start of the line, a blank or one of
+# 2. absolute paths. A candidate is a slash and a name after the start of the line, a blank or one of
 # ` ' " ( = , [ ! | > : ;  (not after a letter, digit, `<`, `.`, `/`, `$`, so units (m/s), HTML
 # closing tags (</g>), URLs (the // of https://) and "$VAR"/x are not paths). A single
 # component (/s, /max, /class in awk patterns and formulas) counts only if it is a typical home
@@ -100,7 +100,7 @@ while read -r f n t p esc; do
     fi
 done <"$tmp/dotdot"
 
-# 4. Markdown links of README.md and docs/*.md, and mentions of docs/NAME.md anywhere
+# 4. Markdown links of README.md and docs/*.md, and mentions of docs/<name>.md anywhere
 slug() { # GitHub's heading anchors: lower case, ASCII punctuation but - and _ dropped, blanks to -
     sed -e 's/^#* *//' -e 's/[[:space:]]*$//' | tr 'A-Z' 'a-z' | sed -e 's/[]!"#$%&'\''()*+,./:;<=>?@[\\^`{|}~]//g' -e 's/ /-/g'
 }
