@@ -76,8 +76,11 @@ for vi in m4f-hw:control m4f:control m3:control rv32:control; do
     awk -v p="size_${n}_$img" -v t="$1" -v d="$2" -v b="$3" -v reg="$(( 0x$hi - 0x$lo ))" 'BEGIN {
         print p "_text", t; print p "_data", d; print p "_bss", b; print p "_flash", t + d; print p "_ram", d + b
         print p "_flash_kib", (t + d) / 1024; print p "_ram_kib", (d + b) / 1024
-        print p "_stack", reg; print p "_stack_kib", reg / 1024; print p "_ram_beyond_stack", d + b - reg }' >>"$meas"
+        print p "_stack", reg; print p "_stack_kib", reg / 1024; print p "_ram_beyond_stack", d + b - reg
+        print p "_bss_beyond_stack", b - reg }' >>"$meas"
 done
+awk '$1 == "size_rv32_control_text" { r = $2 } $1 == "size_m3_control_text" { m = $2 }
+     END { if (m > 0) print "ratio_size_rv32_m3", r / m }' "$meas" >>"$meas"
 
 # 3. the budget check's stack and goal lines
 if ! BUILD=$BUILD sh tests/check_mcu_budget.sh >"$tmp/budget" 2>&1; then
@@ -107,9 +110,27 @@ done
 awk '$1 == "stack_rv32_control__start" { m = $2 } $1 == "stack_rv32_control_mcu_trap_handler" { t = $2 }
      END { print "stack_rv32_control_main", m; print "stack_rv32_control_trap", t; print "stack_rv32_control_image", m + 3 * t }' "$meas" >>"$meas"
 
+# 5. the control images' bounded run, as tests/check_mcu_control.sh and check_mcu_rv32.sh make it
+# (-icount shift=5: 32 ns of virtual time per instruction): compute time, torques; rv32 also the
+# painted stack peak of the control, pil_fw and pil_link images, each against its main path
+for v in m4f m3 rv32; do
+    out=$(sh tests/mcu/qemu_run.sh "$v" "$M/$v/control.elf" -icount shift=5,sleep=off 2>&1) || { echo "FAIL: $v control.elf: $out"; exit 1; }
+    echo "$out" | awk -v p="control_$v" '/^control: state / { for (i = 1; i <= NF; i++) {
+            if ($i ~ /^max_compute_us=/) { u = substr($i, 16); print p "_compute_us", u; print p "_compute_kinsns", u * 1000 / 32 / 1000 }
+            if ($i ~ /^u_nm_q9_22=/) { split(substr($i, 12), w, ","); print p "_u1_q9_22", w[1]; print p "_u2_q9_22", w[2] } } }
+        /^control: stack peak / { print "stack_rv32_control_peak", $4 }' >>"$meas"
+done
+for img in pil_fw pil_link; do
+    args=""; [ "$img" = pil_link ] && args="-icount shift=5,sleep=off"
+    out=$(sh tests/mcu/qemu_run.sh rv32 "$M/rv32/$img.elf" $args 2>&1) || { echo "FAIL: rv32 $img.elf: $out"; exit 1; }
+    echo "$out" | awk -v p="stack_rv32_$img" '/: stack peak [0-9]+ B/ { for (i = 1; i < NF; i++) if ($i == "peak") print p "_peak", $(i + 1) }' >>"$meas"
+    s=$(sh tests/mcu/stack_depth.sh "$M/rv32/$img.elf" _start "$M/rv32/obj") || { echo "FAIL: rv32 stack analysis of $img: $s"; exit 1; }
+    echo "$s" | awk -v p="stack_rv32_$img" '{ print p "_main", $3 }' >>"$meas"
+done
+
 if [ "$mode" = --list ]; then sort "$meas"; exit 0; fi
 
-# 5. the markers, and numbers without one inside figure blocks
+# 6. the markers, and numbers without one inside figure blocks
 awk '
     FNR == 1 { inblk = 0 }
     /<!--figures-->/ { inblk = 1 }
@@ -117,7 +138,7 @@ awk '
         line = $0
         while (match(line, /<!--fig:[A-Za-z0-9_]+-->/)) {   # record the number before it, drop both
             name = substr(line, RSTART + 8, RLENGTH - 11); pre = substr(line, 1, RSTART - 1); rest = substr(line, RSTART + RLENGTH)
-            if (match(pre, /[0-9][0-9,]*(\.[0-9]+)?$/)) {
+            if (match(pre, /-?[0-9][0-9,]*(\.[0-9]+)?$/)) {
                 q = substr(pre, RSTART); pre = substr(pre, 1, RSTART - 1); gsub(/,/, "", q)
                 printf "%s %d %s %s\n", FILENAME, FNR, name, q
             } else printf "%s %d %s -\n", FILENAME, FNR, name
@@ -149,7 +170,7 @@ while read -r f n name q; do
     fi
 done <"$tmp/quoted"
 
-# 6. transcripts: <!--out:COMMAND--> and <!--shell--> blocks
+# 7. transcripts: <!--out:COMMAND--> and <!--shell--> blocks
 nt=0
 for md in README.md docs/*.md; do
     awk -v md="$md" -v dir="$tmp" '
