@@ -4,7 +4,8 @@
 # Fails (exit 1), naming file and line, on:
 #  1. the names of notes files that live outside the repository (the facts the project takes
 #     from them are stated in docs/model.md, docs/can.md and docs/mcu-emulation.md);
-#  2. an absolute filesystem path not on the allow-list below;
+#  2. an absolute filesystem path not on the allow-list below, or a home directory (a tilde path,
+#     the HOME variable);
 #  3. a `../` path that leaves the repository (resolved from the file's directory; one that does
 #     not exist there must not leave the repository from the root either: a sibling of the checkout);
 #  4. a relative Markdown link in README.md or docs/*.md whose file (or `#anchor` heading) does
@@ -66,6 +67,10 @@ xargs awk -v roots="^(${ROOTS})$" -v allowf="$tmp/allow" -v sq="'" '
             if (!ok) printf "%s:%d: absolute path %s outside the repository (not on the allow-list of tests/check_refs.sh)\n", file, FNR, t
         }
     }' <"$tmp/files" >>"$tmp/bad"
+
+# a home directory is outside the repository whatever follows it: a tilde path, the HOME variable
+xargs grep -nIE "(^|[[:space:]\`'\"(=])~/[A-Za-z0-9_.-]|\\\$\{?HOM[E]" <"$tmp/files" 2>/dev/null \
+    | sed 's/^\([^:]*:[0-9]*\):.*/\1: refers to a home directory/' >>"$tmp/bad"
 
 # 3. ../ paths: print "file line token from-dir-path-or-ESC root-escapes(0/1)", then test existence
 xargs awk '
