@@ -133,9 +133,10 @@ if [ "$mode" = --list ]; then sort "$meas"; exit 0; fi
 # 6. the markers, and numbers without one inside figure blocks
 awk '
     FNR == 1 { inblk = 0 }
-    /<!--figures-->/ { inblk = 1 }
+    { L = $0; gsub(/`[^`]*`/, "``", L) }   # code spans show markers literally: not markers
+    L ~ /<!--figures-->/ { inblk = 1 }
     {
-        line = $0
+        line = L
         while (match(line, /<!--fig:[A-Za-z0-9_]+-->/)) {   # record the number before it, drop both
             name = substr(line, RSTART + 8, RLENGTH - 11); pre = substr(line, 1, RSTART - 1); rest = substr(line, RSTART + RLENGTH)
             if (match(pre, /-?[0-9][0-9,]*(\.[0-9]+)?$/)) {
@@ -145,7 +146,7 @@ awk '
             line = pre rest
         }
         if (inblk) {
-            t = line; gsub(/<!--\/?figures-->/, "", t); gsub(/`[^`]*`/, "", t)
+            t = line; gsub(/<!--\/?figures-->/, "", t)
             while (match(t, /[0-9][0-9,.]*/)) {
                 s = RSTART; e = RSTART + RLENGTH; before = (s > 1) ? substr(t, s - 1, 1) : ""; after = substr(t, e, 1)
                 num = substr(t, s, RLENGTH); t = substr(t, e)
@@ -154,7 +155,7 @@ awk '
             }
         }
     }
-    /<!--\/figures-->/ { inblk = 0 }' README.md docs/*.md >"$tmp/quoted"
+    L ~ /<!--\/figures-->/ { inblk = 0 }' README.md docs/*.md >"$tmp/quoted"
 nq=0
 while read -r f n name q; do
     if [ "$name" = UNMARKED ]; then
