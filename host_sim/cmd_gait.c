@@ -21,7 +21,7 @@ static void usage(FILE *f)
             "  start (the book gait): deterministic. Or write the book gait, or analyse a gait file.\n"
             "modes:\n"
             "  (default)          optimise; writes --out and --header\n"
-            "  --book             write the book gait of model-notes.md (exact Bezier form)\n"
+            "  --book             write the book gait of docs/model.md (exact Bezier form)\n"
             "  --check FILE       analyse FILE (zero dynamics, constraints); with --header also generate;\n"
             "                     the check fails (exit 1) when the gait has no periodic orbit or does\n"
             "                     not fit the firmware's formats (biped-sim would refuse it)\n"
@@ -198,7 +198,7 @@ int main(int argc, char **argv)
         if (!book) fill_facts(&g, &z, cfg.p.g_m_s2);
         char comment[700];
         snprintf(comment, sizeof comment, "%s gait, written by: %s\n%s", name, cmdline,
-                 book ? "model-notes.md gait 1 (polynomials in theta1) converted exactly to Bezier; not hybrid invariant"
+                 book ? "docs/model.md gait 1 (polynomials in theta1) converted exactly to Bezier; not hybrid invariant"
                       : "designed by the optimiser of host_sim/gait_opt.c (docs/gait.md)");
         if (gait_write(out, &g, comment, err, sizeof err) != 0) {
             fprintf(stderr, "biped-gait: %s\n", err);
