@@ -107,7 +107,7 @@ $(BUILD)/clang/%.o: %.c
 	$(CLANG) $(WARN) $(INC) $(HOST_DEFS) -O2 -c $< -o $@
 
 # --- top-level targets ----------------------------------------------------------------
-.PHONY: all run test test-build bench deps clean help
+.PHONY: all run test test-build test-fresh bench deps clean help
 .DEFAULT_GOAL := all
 .SECONDARY:
 .DELETE_ON_ERROR:
@@ -117,12 +117,14 @@ TEST_DEPS  :=
 BENCH_DEPS :=
 include $(sort $(wildcard firmware/*.mk hal/*.mk model/*.mk host_sim/*.mk tests/*.mk linker/*.mk))
 
-all: $(HOST_CMDS)
+# every command the README lists: the cmd_*.c programs and the SocketCAN firmware (hal/socketcan.mk)
+all: $(HOST_CMDS) $(BUILD)/host/biped-fwcan
 
 help:
 	@echo "make            build the host tools into $(BUILD)/host/ (biped-sim, biped-model, ...)"
 	@echo "make run        walk the robot in the host simulator (20 steps, per-step table)"
 	@echo "make test       install missing Debian packages, build everything, run every test"
+	@echo "make test-fresh make test && make run in a fresh minimal Debian 12 root (root, network; ~25 min)"
 	@echo "make bench      print the performance figures"
 	@echo "make firmware   build the MCU images"
 	@echo "make plots      walk 20 steps and write SVG plots + an animation to $(BUILD)/plots/"
@@ -140,6 +142,10 @@ test-build: $(HOST_CMDS) $(HOST_TESTS) $(ASAN_TESTS) $(ASAN_CMDS) $(CLANG_OBJS) 
 test: deps
 	@$(MAKE) --no-print-directory test-build
 	@BUILD=$(BUILD) sh tests/run-tests.sh
+
+# the README's two commands on a fresh Debian 12: debootstrap, chroot, a clone of HEAD (tests/fresh.sh)
+test-fresh:
+	@BUILD=$(BUILD) sh tests/fresh.sh
 
 bench: $(BUILD)/host/biped-bench $(BENCH_DEPS)
 	$(BUILD)/host/biped-bench
