@@ -3,41 +3,21 @@
 # SPDX-License-Identifier: MIT
 # Each scenario runs biped-drives and biped-fwcan (lockstep: deterministic under TCG),
 # captures the bus with candump -L and checks counts, order and decodes. Exit 0 = all pass.
+# Every count is in lockstep ticks: the drives fall silent at a plant tick (--drop-burst), the
+# host's ticks end on the IMU node's frames, and each wait is for an event (tests/vcan/lib.sh).
 set -u
 B=${BUILD:-build}/host
 T=$(mktemp -d /tmp/biped-vcan.XXXXXX)
 fails=0
-ok() { echo "ok   - $*"; }
-no() { echo "FAIL - $*"; fails=$((fails + 1)); }
-check() { # description, then a shell condition
-    d=$1; shift
-    if eval "$@"; then ok "$d"; else no "$d  [$*]"; fi
-}
-kv() { sed -n "s/.*[ {]$1=\([^ }]*\).*/\1/p" "$2" | tail -n 1; }  # key file
-cnt() { grep -c "$1" "$2"; }
-# candump may take a while to bind under TCG: send marker frames (ID 0x7FF, which nothing
-# here consumes) until the capture shows one, so no frame of the run is missed
-dump_start() {
-    dump_file="$T/$1.log"
-    stdbuf -oL candump -L -r 33554432 vcan0 >"$dump_file" 2>"$T/$1.cderr" & dump_pid=$!
-    n=0
-    until grep -q " 7FF#" "$dump_file" 2>/dev/null || [ $n -ge 100 ]; do cansend vcan0 7FF#00; sleep 0.1; n=$((n + 1)); done
-}
+. "$(dirname "$0")/lib.sh"
 # first tick whose line says "mode M" (-99999 if none); the tick lines come from biped-fwcan --print
 first_mode() { awk -v m="$1" '$5 == "mode" && $6 == m {print $2; f=1; exit} END {if (!f) print -99999}' "$2"; }
-# candump lags behind the bus under TCG: stop it only once its capture has stopped growing
-dump_stop() {
-    n=0; prev=-1; size=$(wc -c <"$dump_file" 2>/dev/null || echo 0)
-    while [ "$size" != "$prev" ] && [ $n -lt 600 ]; do prev=$size; sleep 0.3; size=$(wc -c <"$dump_file"); n=$((n + 1)); done
-    kill $dump_pid 2>/dev/null; wait $dump_pid 2>/dev/null
-}
+FW="$B/biped-fwcan --test --lockstep --lockstep-timeout-ms $LS_MS"
 
 # 1. Nominal exchange: 100 ticks, torques 1.5 / -1.5 N m.
-dump_start nominal
-$B/biped-drives --ticks 100 >"$T/d1.tab" 2>"$T/d1.err" &
-dp=$!
-sleep 0.2
-$B/biped-fwcan --test --lockstep --ticks 100 --torque 1.5,-1.5 >"$T/f1.out" 2>&1
+dump_start $T/nominal.log
+start_drives d1 --ticks 100
+$FW --ticks 100 --torque 1.5,-1.5 >"$T/f1.out" 2>&1
 wait $dp
 dump_stop
 L=$T/nominal.log
@@ -62,23 +42,20 @@ seq_ok=$(cut -d" " -f3 $L | cut -c1-6 | awk '
     END {print ok + 0}')
 check "nominal: every tick has command, reply(b0=01) and command, reply(b0=02) before the IMU ($seq_ok of 100)" '[ $seq_ok = 100 ]'
 
-# 2. Injected frames are counted and ignored. (The host runs until SIGTERM, so the
-#    injections land inside the run whatever the machine's speed.)
-candump -L vcan0,123:7FF,00000001:1FFFFFFF >"$T/inject.log" 2>&1 &
-dump_pid=$!
-$B/biped-drives >"$T/d2.tab" 2>"$T/d2.err" &
-dp=$!
-sleep 0.2
-$B/biped-fwcan --test --lockstep --ticks 100000000 >"$T/f2.out" 2>&1 &
+# 2. Injected frames are counted and ignored: injected once the host is ticking, and the host
+#    stopped only once it has ended 4 more ticks on the IMU node's frames (it has drained them).
+dump_start $T/inject.log vcan0,123:7FF,7FF:7FF,00000001:1FFFFFFF
+start_drives d2
+stdbuf -oL $FW --ticks 100000000 --print >"$T/f2.out" 2>&1 &
 fp=$!
-sleep 0.5
+wait_tick $T/f2.out 5
 cansend vcan0 000#0185         # reply ID, DLC 2
 cansend vcan0 000#05851E7AD8AA2800  # a reply whose b0 names drive 5
 cansend vcan0 123#1122334455667788  # unknown ID (the kernel filter drops it)
 cansend vcan0 00000001#7FFF7FF0000007FF  # extended-ID look-alike of a command
 cansend vcan0 001#7FFF              # a command ID with DLC 2
 cansend vcan0 001#R                 # a remote frame on a command ID
-sleep 0.3
+settle $T/f2.out
 kill -TERM $fp; wait $fp
 kill $dp; wait $dp
 dump_stop
@@ -89,20 +66,19 @@ check "inject: host saw nothing of the unknown/extended IDs (kernel filter)" '[ 
 check "inject: drive A ignored the short command; EFF and RTR look-alikes never reached it" \
     'grep -q "A{state=[A-Z]* fault=0 replies=[0-9]* ignored=1 " $T/d2.err'
 
-# 3. The drive process dies: degrade, then safe within 20 ms (21 ticks) of the last reply,
-#    exit motor mode to every drive; a restart does not re-enable; the explicit one does.
-RE=2500; NT=2800  # the re-enable tick lies well after the restart on any machine speed
-dump_start kill
-$B/biped-drives >"$T/d3.tab" 2>"$T/d3.err" &
-dp=$!
-sleep 0.2
-$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks $NT --reenable-at $RE --print >"$T/f3.out" 2>&1 &
+# 3. The drives fall silent at plant tick DIE (their replies stop, the IMU node goes on, so the
+#    host's ticks stay lockstep): degrade, then safe within 20 ms (21 ticks) of the last reply,
+#    exit motor mode to every drive. Then the drive process is killed and a new one started
+#    (drives that lost their state): that restart does not re-enable; the explicit one at RE does.
+DIE=300; RE=700; NT=1000
+dump_start $T/kill.log
+start_drives d3 --drop-burst $DIE:100000000
+stdbuf -oL $FW --ticks $NT --reenable-at $RE --print >"$T/f3.out" 2>&1 &
 fp=$!
-sleep 0.4
+wait_tick $T/f3.out $((DIE + 60))
 kill -9 $dp; wait $dp 2>/dev/null
-sleep 0.8
-$B/biped-drives >"$T/d3b.tab" 2>"$T/d3b.err" &
-dp=$!
+restart_at=$(last_tick $T/f3.out)
+start_drives d3b
 wait $fp
 kill $dp; wait $dp
 dump_stop
@@ -110,41 +86,38 @@ F=$T/f3.out
 first_deg=$(first_mode degraded $F)
 first_safe=$(first_mode safe $F)
 last_fresh=$(awk -v d="$first_deg" '$5 == "mode" && $2 < d && / ageA 1000 / {t=$2} END {print t+0}' $F)
-echo "     kill: last fresh reply at tick $last_fresh, first degraded $first_deg, first safe $first_safe"
-check "kill: degraded 3 ticks after the last fresh reply" '[ $((first_deg - last_fresh)) -ge 1 ] && [ $((first_deg - last_fresh)) -le 3 ]'
-check "kill: safe within 20 ms (<= 21 ticks) of the last reply" '[ $((first_safe - last_fresh)) -ge 3 ] && [ $((first_safe - last_fresh)) -le 21 ]'
-check "kill: exit motor mode sent to both drives" '[ $(cnt "001#FFFFFFFFFFFFFFFD" $T/kill.log) -ge 1 ] && [ $(cnt "002#FFFFFFFFFFFFFFFD" $T/kill.log) -ge 1 ]'
+echo "     silent drives: last fresh reply at tick $last_fresh, first degraded $first_deg, first safe $first_safe; restart at tick $restart_at"
+check "silent drives: the last fresh reply in the plant tick before they fell silent" '[ $last_fresh = $((DIE - 1)) ]'
+check "silent drives: degraded 3 ticks after the last fresh reply" '[ $((first_deg - last_fresh)) -ge 1 ] && [ $((first_deg - last_fresh)) -le 3 ]'
+check "silent drives: safe within 20 ms (<= 21 ticks) of the last reply" '[ $((first_safe - last_fresh)) -ge 3 ] && [ $((first_safe - last_fresh)) -le 21 ]'
+check "silent drives: exit motor mode sent to both drives" '[ $(cnt "001#FFFFFFFFFFFFFFFD" $T/kill.log) -ge 1 ] && [ $(cnt "002#FFFFFFFFFFFFFFFD" $T/kill.log) -ge 1 ]'
 mode_before=$(awk -v re=$RE '$5 == "mode" && $2 == re - 1 {print $6}' $F)
-check "kill: still safe just before the explicit re-enable (restart did not re-enable)" '[ "$mode_before" = safe ]'
-# The restarted drives answered many ticks before the re-enable; torque commands were
-# applied only after it (NT - RE ticks, less the zero/enter ticks).
+check "restart: still safe just before the explicit re-enable (the restart did not re-enable)" '[ "$mode_before" = safe ]'
+# The restarted drives answered from (about) the restart tick on; torque commands were
+# applied only after the re-enable (NT - RE ticks, less the zero/enter ticks).
 applied=$(sed -n 's/.*A{state=[A-Z]* fault=[0-9]* replies=\([0-9]*\) ignored=[0-9]* applied=\([0-9]*\).*/\1 \2/p' $T/d3b.err)
-echo "     kill: restarted drive A: replies, applied = $applied"
-check "kill: the restarted drives applied commands only after the explicit re-enable" \
-    'set -- $applied; [ $1 -gt $((NT - RE + 50)) ] && [ $2 -le $((NT - RE)) ] && [ $2 -ge $((NT - RE - 10)) ]'
-check "kill: after the explicit re-enable the host is ok again" '[ "$(kv mode $F)" = ok ]'
+echo "     restart: restarted drive A: replies, applied = $applied"
+check "restart: the restarted drives answered from the restart on and applied commands only after the explicit re-enable" \
+    'set -- $applied; [ $1 -ge $((NT - restart_at - 5)) ] && [ $1 -le $((NT - restart_at + 2)) ] && [ $2 -le $((NT - RE)) ] && [ $2 -ge $((NT - RE - 10)) ]'
+check "restart: after the explicit re-enable the host is ok again" '[ "$(kv mode $F)" = ok ]'
 
 # 4. Dropped replies: 5 % survived; a 5-tick burst degrades and recovers; 25 ticks -> safe.
-$B/biped-drives --ticks 1000 --drop 0.05 --seed 7 >"$T/d4.tab" 2>"$T/d4.err" &
-dp=$!; sleep 0.2
-$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks 1000 >"$T/f4.out" 2>&1; wait $dp
+start_drives d4 --ticks 1000 --drop 0.05 --seed 7
+$FW --ticks 1000 >"$T/f4.out" 2>&1; wait $dp
 dropped=$(kv replies_dropped $T/d4.err); missed=$(( $(kv missedA $T/f4.out) + $(kv missedB $T/f4.out) ))
 echo "     drop 5 %: drive dropped $dropped replies, host counted $missed misses"
-check "drop 5 %: no safe state, host misses = drops" '[ "$(kv safe_events $T/f4.out)" = 0 ] && [ $((missed - dropped)) -le 2 ] && [ $((dropped - missed)) -le 2 ] && [ $dropped -gt 20 ]'
-$B/biped-drives --ticks 300 --drop-burst 100:5 >"$T/d5.tab" 2>"$T/d5.err" &
-dp=$!; sleep 0.2
-$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks 300 >"$T/f5.out" 2>&1; wait $dp
+check "drop 5 %: no safe state, host misses = drops" '[ "$(kv safe_events $T/f4.out)" = 0 ] && [ $missed = $dropped ] && [ $dropped -gt 20 ]'
+start_drives d5 --ticks 300 --drop-burst 100:5
+$FW --ticks 300 >"$T/f5.out" 2>&1; wait $dp
 check "burst 5 ticks: degraded once, recovered, never safe" '[ "$(kv degrade_events $T/f5.out)" = 1 ] && [ "$(kv safe_events $T/f5.out)" = 0 ] && [ "$(kv mode $T/f5.out)" = ok ]'
-$B/biped-drives --ticks 300 --drop-burst 100:25 >"$T/d6.tab" 2>"$T/d6.err" &
-dp=$!; sleep 0.2
-$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks 300 >"$T/f6.out" 2>&1; wait $dp
+start_drives d6 --ticks 300 --drop-burst 100:25
+$FW --ticks 300 >"$T/f6.out" 2>&1; wait $dp
 check "burst 25 ticks: safe (no reply)" '[ "$(kv mode $T/f6.out)" = safe ] && [ "$(kv cause $T/f6.out)" = no ]'
 
 # 5. A drive fault code -> safe state, exit to every drive.
-dump_start fault
-$B/biped-drives --ticks 200 --fault 50:2:4 >"$T/d7.tab" 2>"$T/d7.err" &
-dp=$!; sleep 0.2
-$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks 200 --print >"$T/f7.out" 2>&1; wait $dp
+dump_start $T/fault.log
+start_drives d7 --ticks 200 --fault 50:2:4
+$FW --ticks 200 --print >"$T/f7.out" 2>&1; wait $dp
 dump_stop
 check "fault: code 4 (encoder) from drive B -> safe" '[ "$(kv mode $T/f7.out)" = safe ] && grep -q "cause=drive" $T/f7.out && grep -q "faultB 4" $T/f7.out'
 fault_seen=$(awk '$5 == "mode" && / faultB 4 / {print $2; exit}' $T/f7.out)
@@ -152,14 +125,26 @@ check "fault: safe in the tick the fault code arrives, exit to both drives" \
     '[ -n "$fault_seen" ] && [ "$(first_mode safe $T/f7.out)" = "$fault_seen" ] && [ $(cnt "001#FFFFFFFFFFFFFFFD" $T/fault.log) -ge 1 ] && [ $(cnt "002#FFFFFFFFFFFFFFFD" $T/fault.log) -ge 1 ]'
 
 # 6. Bus-off (an error frame injected below the backend: vcan has no error states).
-$B/biped-drives >"$T/d8.tab" 2>"$T/d8.err" &
-dp=$!; sleep 0.2
-$B/biped-fwcan --test --lockstep --ticks 100000000 >"$T/f8.out" 2>&1 &
-fp=$!; sleep 0.4
+start_drives d8
+stdbuf -oL $FW --ticks 100000000 --print >"$T/f8.out" 2>&1 &
+fp=$!
+wait_tick $T/f8.out 5
 cansend vcan0 20000040#0000000000000000
-sleep 0.3
+settle $T/f8.out
 kill -TERM $fp; wait $fp; kill $dp; wait $dp
 check "bus-off error frame -> safe (cause bus-off)" '[ "$(kv mode $T/f8.out)" = safe ] && grep -q "cause=bus-off" $T/f8.out'
+
+# 7. Nothing on the bus at all (no drives, no IMU node): each host tick ends at its lockstep
+#    timeout (30 ms here), so the ticks still count: degraded after 3 missed ticks, safe once
+#    20 ms (20 ticks) have passed without a reply, every tick's IMU frame counted missing.
+dump_start $T/silent.log
+$B/biped-fwcan --test --lockstep --lockstep-timeout-ms 30 --ticks 40 --print >"$T/f9.out" 2>&1
+dump_stop
+F=$T/f9.out
+echo "     empty bus: first degraded $(first_mode degraded $F), first safe $(first_mode safe $F), imu_missed $(kv imu_missed $F)"
+check "empty bus: degraded by tick 3, safe at tick 20 or 21, exit to both drives" \
+    '[ $(first_mode degraded $F) -ge 1 ] && [ $(first_mode degraded $F) -le 3 ] && [ $(first_mode safe $F) -ge 20 ] && [ $(first_mode safe $F) -le 21 ] && [ "$(kv cause $F)" = no ] && [ $(cnt "001#FFFFFFFFFFFFFFFD" $T/silent.log) -ge 1 ] && [ $(cnt "002#FFFFFFFFFFFFFFFD" $T/silent.log) -ge 1 ]'
+check "empty bus: 40 ticks, no frame received" '[ "$(kv rx $F)" = 0 ] && [ "$(grep -c "^tick " $F)" = 40 ]'
 
 if [ $fails -ne 0 ]; then
     echo "scenarios: $fails failed; logs in $T"

@@ -69,7 +69,7 @@ run=$(mktemp -d "$cache/run.XXXXXX")
     echo
 } >"$run/cmd.sh"
 
-timeout "$tmo" qemu-system-x86_64 -accel tcg -m 512 -smp 1 -nographic -no-reboot -nodefaults \
+timeout "$tmo" qemu-system-x86_64 -accel tcg -m 1024 -smp 1 -nographic -no-reboot -nodefaults \
     -serial stdio -monitor none \
     -kernel "$kroot/boot/vmlinuz-$kver" -initrd "$initrd" \
     -virtfs local,path=/,mount_tag=hostroot,security_model=passthrough,multidevs=remap,id=hr \
