@@ -1,25 +1,26 @@
 #!/bin/sh
 # bench.sh - bus load per tick from the frames of the firmware walking (2000 ticks, ~3 steps), and (over vcan, wall clock) command->reply latency
 # SPDX-License-Identifier: MIT
+# The run is tests/vcan/bench-inner.sh in the vcan guest (tests/vcan/vm.sh). A bench that
+# cannot run fails: exit 1, the cause on stderr.
 set -u
 BUILD=${BUILD:-build}
-B=$BUILD/host
-cat >"$BUILD/vcan/bench-inner.sh" <<INNER
-cd "$(pwd)"
-# the guest's chroot has no /dev/shm: a tmpfs keeps candump from falling behind (over 9p it drops)
-[ -d /dev/shm ] || { mkdir -p /dev/shm && mount -t tmpfs tmpfs /dev/shm; }
-L=/dev/shm/biped-bench.log
-stdbuf -oL candump -L -r 33554432 vcan0 >\$L 2>/dev/null & c=\$!
-n=0; until grep -q " 7FF#" \$L 2>/dev/null || [ \$n -ge 100 ]; do cansend vcan0 7FF#00; sleep 0.1; n=\$((n + 1)); done
-$B/biped-drives --ticks 2000 --quiet & d=\$!
-sleep 0.2
-$B/biped-fwcan --lockstep --ticks 0 >/dev/null & f=\$!
-wait \$d; kill \$f
-n=0; prev=-1; size=\$(wc -c <\$L); while [ "\$size" != "\$prev" ] && [ \$n -lt 600 ]; do prev=\$size; sleep 0.3; size=\$(wc -c <\$L); n=\$((n + 1)); done
-kill \$c; grep -v " 7FF#" \$L >"$BUILD/vcan/bench.log"
-INNER
-sh tests/vcan/vm.sh -- sh "$BUILD/vcan/bench-inner.sh" >/dev/null 2>&1 || { echo "bench: vcan run failed"; exit 0; }
+die() { echo "bench: $*" >&2; exit 1; }
+for b in biped-drives biped-fwcan; do
+    [ -x "$BUILD/host/$b" ] || die "$BUILD/host/$b not built (make $BUILD/host/$b)"
+done
+mkdir -p "$BUILD/vcan" || die "cannot create $BUILD/vcan"
 L=$BUILD/vcan/bench.log
+log=$BUILD/vcan/bench-vm.log
+rm -f "$L"
+sh tests/vcan/vm.sh --timeout 900 -- sh tests/vcan/bench-inner.sh "$L" >"$log" 2>&1
+rc=$?
+if [ $rc -ne 0 ]; then
+    echo "bench: the vcan run failed (tests/vcan/vm.sh exit $rc$( [ $rc = 77 ] && echo ': it cannot run on this machine')); the end of $log:" >&2
+    tail -n 15 "$log" | sed 's/^/    | /' >&2
+    exit 1
+fi
+[ -s "$L" ] && grep -q " 080#" "$L" || die "the capture $L holds no IMU frame (end of $log: $(tail -n 3 "$log"))"
 awk '{split($3, a, "#"); n = length(a[2]) / 2; nom += 47 + 8 * n; worst += 55 + 10 * n; f++
       if (a[1] == "080") i++ }
      END { printf "bus load: %d frames over %d ticks: %.1f frames/tick, %.0f bits/tick nominal (%.1f %% of 1 Mbit/s at 1 kHz), %.0f worst case (%.1f %%)\n",
