@@ -6,6 +6,7 @@ MCU_RV_CC   := riscv64-unknown-elf-gcc
 MCU_BUILD   := $(BUILD)/mcu
 MCU_GCCINC  := $(shell $(MCU_CC) -print-file-name=include 2>/dev/null)
 MCU_RV_GCCINC := $(shell $(MCU_RV_CC) -print-file-name=include 2>/dev/null)
+MCU_CLANG_RESDIR := $(shell $(CLANG) -print-resource-dir 2>/dev/null)
 
 # variants: m4f = STM32F405 on QEMU netduinoplus2 (default), m3 = Cortex-M3 no FPU on QEMU
 # mps2-an385, m4f-hw = the same STM32F405 firmware for the real chip (clock + CAN, no semihosting),
@@ -172,7 +173,7 @@ MCU_RV_CLANG_OBJS := $(patsubst %.c,$(MCU_BUILD)/rv32/clang/%.o,$(MCU_RV_CLANG_S
 $(MCU_BUILD)/rv32/clang/%.o: %.c
 	@mkdir -p $(@D)
 	$(CLANG) --target=riscv32-unknown-elf -march=rv32imac -mabi=ilp32 -mcmodel=medany $(WARN) $(INC) -Ihal/mcu -Itests/mcu -O2 \
-	    -ffreestanding -nostdinc -isystem $(shell $(CLANG) -print-resource-dir 2>/dev/null)/include $(MCU_DEFS_rv32) -c $< -o $@
+	    -ffreestanding -nostdinc -isystem $(MCU_CLANG_RESDIR)/include $(MCU_DEFS_rv32) -c $< -o $@
 # the link must fail when RAM cannot hold .data + .bss + the stack (linker/sections_rv32.ld ASSERT):
 # link the selftest with a 64 KiB stack (all of RAM) and require the ASSERT's message
 $(MCU_BUILD)/rv32/ld_assert.ok: $(call mcu_objs,rv32,$(MCU_SRC_selftest) $(MCU_HAL_SRCS_rv32) $(MCU_BOARDSRC_rv32)) linker/sections_rv32.ld linker/virt_rv32.ld

@@ -9,6 +9,7 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 ok() { echo "ok: $*"; }
 SIM="$BUILD/host/biped-sim"
 [ -x "$SIM" ] && [ -x "$BUILD/host/biped-plot" ] || { echo "no $SIM or $BUILD/host/biped-plot"; exit 1; }
+command -v xmllint >/dev/null || { echo "no xmllint (libxml2-utils: make deps)"; exit 1; }
 
 # Synthetic kinematic walk, written here independently of biped-plot: N steps of period T = 0.7 s,
 # stance angle from -a to a (a = 0.3927), step length 2 r sin a, legs swap at each step; foot_x_m and
@@ -28,10 +29,7 @@ gen_walk() { # $1 steps
       r * cos(th1), 300 + 10 * s, s, 0.01 * sin(2 * pi * s), 0.02 * cos(pi * s) } }'
 }
 
-well_formed() { # $1 file: xmllint if installed, else python3's XML parser
-    if command -v xmllint >/dev/null 2>&1; then xmllint --noout "$1" 2>/dev/null
-    else python3 -c 'import sys, xml.etree.ElementTree as E; E.parse(sys.argv[1])' "$1" 2>/dev/null; fi
-}
+well_formed() { xmllint --noout "$1" 2>/dev/null; }  # $1 file (xmllint: libxml2-utils, tests/deps.sh)
 
 # Every strobe figure against the log row at its time: stance foot x = stance_x_m, swing foot
 # (x - stance_x, z) = (foot_x_m, foot_z_m) as the simulator (or the generator) computed them.
