@@ -97,7 +97,7 @@ rc_run=1
 if [ $rc_test = 0 ]; then
     echo "fresh: make run"
     in_root 'cd /root/biped && make run' >>"$log" 2>&1; rc_run=$?
-    grep '^summary: ' "$log" | tail -n 1 | sed 's/^/fresh: make run: /'
+    grep '^summary: [0-9]* steps' "$log" | tail -n 1 | sed 's/^/fresh: make run: /'
 fi
 t4=$(date +%s)
 echo "fresh: bootstrap $((t1 - t0)) s, build-essential + git + clone $((t2 - t1)) s, make test $((t3 - t2)) s (exit $rc_test), make run $((t4 - t3)) s (exit $rc_run); total $((t4 - t0)) s"

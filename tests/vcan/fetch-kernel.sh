@@ -6,9 +6,16 @@ set -u
 cache=${1:?usage: fetch-kernel.sh CACHE_DIR}
 mkdir -p "$cache" && cache=$(cd "$cache" && pwd)
 if [ -s "$cache/kver" ] && [ -f "$cache/kernel/boot/vmlinuz-$(cat "$cache/kver")" ]; then exit 0; fi
-pkg=$(apt-cache depends linux-image-amd64 2>/dev/null | sed -n 's/^ *Depends: \(linux-image-[0-9][^ ]*\)$/\1/p' | head -n 1)
+kpkg() { apt-cache depends linux-image-amd64 2>/dev/null | sed -n 's/^ *Depends: \(linux-image-[0-9][^ ]*\)$/\1/p' | head -n 1; }
+pkg=$(kpkg)
+# a root without package lists (a fresh bootstrap, a container image): fetch them, as root
+if [ -z "$pkg" ] && [ "$(id -u)" = 0 ]; then
+    echo "fetch-kernel: apt has no package lists; apt-get update" >&2
+    apt-get update -qq >"$cache/update.log" 2>&1 || { echo "fetch-kernel: apt-get update failed; see $cache/update.log" >&2; exit 1; }
+    pkg=$(kpkg)
+fi
 if [ -z "$pkg" ]; then
-    echo "fetch-kernel: apt-cache knows no linux-image-amd64 dependency (run apt-get update)" >&2
+    echo "fetch-kernel: apt-cache knows no linux-image-amd64 dependency (run apt-get update as root)" >&2
     exit 1
 fi
 ( cd "$cache" && rm -f ./*.deb && apt-get download -q "$pkg" >"$cache/download.log" 2>&1 ) || {
