@@ -7,7 +7,8 @@
 # line), never for a span of wall time; the polls' bound is a hang guard only (a process that
 # died or hung), and a guard that runs out is a failure, never a silent go-ahead.
 # biped-fwcan gets a lockstep timeout of $LS_MS ms: while the IMU node is alive every host tick
-# ends on its frame, and the timeout only ends a tick when nothing at all is on the bus.
+# ends on its frame; a tick ends at the timeout only when no IMU frame comes for 5 s (an empty
+# bus: the drive process killed or stopped; no stall of a running guest is that long).
 IF=${IF:-vcan0}
 LS_MS=5000
 
