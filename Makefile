@@ -124,7 +124,7 @@ help:
 	@echo "make            build the host tools into $(BUILD)/host/ (biped-sim, biped-model, ...)"
 	@echo "make run        walk the robot in the host simulator (20 steps, per-step table)"
 	@echo "make test       install missing Debian packages, build everything, run every test"
-	@echo "make test-fresh make test && make run in a fresh minimal Debian 12 root (root, network; ~25 min)"
+	@echo "make test-fresh make test && make run in a fresh minimal Debian 12 root (as root, network; 10-17 min here)"
 	@echo "make bench      print the performance figures"
 	@echo "make firmware   build the MCU images"
 	@echo "make plots      walk 20 steps and write SVG plots + an animation to $(BUILD)/plots/"
