@@ -21,29 +21,34 @@ void csvr_fail(csvr_t *r, const char *fmt, ...)
     va_end(ap);
 }
 
-/* Read one line into buf (without newline/CR): 1 ok, 0 EOF, -1 error. */
+/* Read one line into buf (without newline/CR): 1 ok, 0 EOF, -1 error. Read a byte at a time
+ * (not fgets), so that a NUL byte anywhere in a line, the last one included, is seen and
+ * named, never taken for the line's end. */
 static int read_line(csvr_t *r, char *buf)
 {
-    if (fgets(buf, CSVR_MAX_LINE, r->f) == NULL) {
-        if (ferror(r->f)) {
-            snprintf(r->err, sizeof r->err, "%s:%lu: read error: %s", r->path, r->line + 1, strerror(errno));
+    size_t n = 0;
+    int c = EOF, nul = 0;
+    while ((c = getc(r->f)) != EOF && c != '\n') {
+        if (n + 1 >= CSVR_MAX_LINE - 1) {
+            r->line++;
+            csvr_fail(r, "line longer than %d bytes", CSVR_MAX_LINE - 2);
             return -1;
         }
-        return 0;
+        if (c == '\0') nul = 1;
+        buf[n++] = (char)c;
     }
-    r->line++;
-    size_t n = strlen(buf);
-    if (n > 0 && buf[n - 1] == '\n') {
-        buf[--n] = '\0';
-    } else if (!feof(r->f)) {
-        csvr_fail(r, "line longer than %d bytes", CSVR_MAX_LINE - 2);
+    if (c == EOF && ferror(r->f)) {
+        snprintf(r->err, sizeof r->err, "%s:%lu: read error: %s", r->path, r->line + 1, strerror(errno));
         return -1;
     }
-    if (n > 0 && buf[n - 1] == '\r') buf[--n] = '\0';
-    if (memchr(buf, '\0', n) != NULL || strlen(buf) != n) {
+    if (c == EOF && n == 0) return 0;
+    r->line++;
+    buf[n] = '\0';
+    if (nul) {
         csvr_fail(r, "NUL byte in the line");
         return -1;
     }
+    if (n > 0 && buf[n - 1] == '\r') buf[--n] = '\0';
     return 1;
 }
 

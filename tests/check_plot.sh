@@ -162,6 +162,11 @@ for BIN in "$BUILD/host/biped-plot" "$BUILD/asan/biped-plot"; do
     awk -F, -v OFS=, 'NR == 300 { $3 = "\033[2J" } { print }' "$TMP/walk.csv" >"$TMP/esc.csv"
     expect_err "$tag control bytes escaped" "esc.csv:300: column 'stance_leg' \(field 3\): '\\\\x1b\[2J' is not A or B" \
         "$BIN" "$TMP/esc.csv" -o "$TMP/x"
+    # a NUL byte is named wherever it is: mid-line, and in a last line with no newline (never read as the line's end)
+    printf 't_s,th1_rad,th2_rad,th3_rad,stance_x_m\n0,0,0\0009,0,0\n' >"$TMP/nul.csv"
+    expect_err "$tag NUL mid-line" "nul.csv:2: NUL byte in the line" "$BIN" "$TMP/nul.csv" -o "$TMP/x"
+    printf 't_s,th1_rad,th2_rad,th3_rad,stance_x_m\n0,0,0,0,0\n1,0,0,0,0\0009' >"$TMP/nulend.csv"
+    expect_err "$tag NUL in the unterminated last line" "nulend.csv:3: NUL byte in the line" "$BIN" "$TMP/nulend.csv" -o "$TMP/x"
     mkfifo "$TMP/fifo.csv"
     expect_err "$tag FIFO log" "fifo.csv: not a regular file \(a FIFO\)" timeout 60 "$BIN" "$TMP/fifo.csv" -o "$TMP/x"
     rm -f "$TMP/fifo.csv"

@@ -19,8 +19,8 @@
  *    byte or has another field count than the header; it ends with 0 after the last line.
  *  - csvr_num gives 0 and a finite value or NaN (NaN for an empty cell); a plain finite
  *    decimal is read as strtod reads it; a refusal names the file, line and column.
- * A NUL byte on the last line of a file that does not end in '\n' may also be read as the
- * end of that line (fgets cannot tell it from the end of the text).
+ * A NUL byte is refused wherever it is, the last line of a file that does not end in '\n'
+ * included.
  */
 
 #define LONGEST (CSVR_MAX_LINE - 2) /* the longest line the reader takes, newline excluded */
@@ -47,8 +47,9 @@ static int next_line(const uint8_t *data, size_t size, size_t *off, mline_t *l)
     return 1;
 }
 
-/* What the reader may give for this line: the text before a NUL byte, if it may read the NUL as the end. */
-static int nul_may_end(const mline_t *l) { return l->has_nul && !l->has_nl && l->len <= LONGEST; }
+/* A line with a NUL byte is refused wherever the NUL is (the reader reads byte by byte), the
+ * unterminated last line included: no line is ever cut short at a NUL. */
+static int nul_may_end(const mline_t *l) { (void)l; return 0; }
 
 /* The length of the text the reader should see for this line: text_len; where nul_may_end, the
  * text before the NUL, one trailing CR dropped. */
