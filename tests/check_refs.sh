@@ -43,6 +43,7 @@ cat >"$tmp/allow" <<'EOF'
 ^/nonexistent	^tests/	paths that must not exist: the tests provoke the error messages with them
 ^/(host|mods|init|bin|dev|proc|sys)(/|$)	^tests/vcan/	paths inside the vcan test guest (its initramfs; the host's root mounted at /host), not on the machine that runs the tests
 ^/DISCARD/$	^linker/.*\.ld$	GNU ld's output section for discarded input, not a path
+^/root(/biped)?$	^tests/fresh\.sh$	paths inside the bootstrapped fresh root (its root user's home and the clone there), not on the machine that runs the tests
 ^/build/$	^\.gitignore$	gitignore syntax: build/ at the repository root
 EOF
 ROOTS='work|home|root|mnt|media|opt|srv|scratch|Users|data|shared|net|nfs|var'
