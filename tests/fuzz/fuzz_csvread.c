@@ -104,27 +104,8 @@ static int model_empty_field(const mline_t *l)
     return flen == 0;
 }
 
-/* [+-]digits[.digits][e[+-]digits], at most 40 characters */
-static int plain_decimal(const char *s)
-{
-    size_t i = 0, digits = 0;
-    if (strlen(s) > 40) return 0;
-    if (s[i] == '+' || s[i] == '-') i++;
-    while (isdigit((unsigned char)s[i])) i++, digits++;
-    if (s[i] == '.') {
-        i++;
-        while (isdigit((unsigned char)s[i])) i++, digits++;
-    }
-    if (digits == 0) return 0;
-    if (s[i] == 'e' || s[i] == 'E') {
-        i++;
-        if (s[i] == '+' || s[i] == '-') i++;
-        size_t ed = 0;
-        while (isdigit((unsigned char)s[i])) i++, ed++;
-        if (ed == 0 || ed > 3) return 0;
-    }
-    return s[i] == '\0';
-}
+/* a plain decimal (fuzz_util.h), sign + or - */
+static int plain_decimal(const char *s) { return fuzz_plain_decimal(s, strlen(s), 1); }
 
 static void check_fields(csvr_t *r, const char *path)
 {

@@ -90,27 +90,8 @@ static int strtod_whole(const char *s, size_t len, double *v, int *erange)
     return end == tok + len && len > 0;
 }
 
-/* [+-]digits[.digits][e[+-]digits] (at least one digit in the mantissa), at most 40 characters. */
-static int plain_decimal(const char *s, size_t len)
-{
-    size_t i = 0, digits = 0;
-    if (len == 0 || len > 40) return 0;
-    if (s[i] == '+' || s[i] == '-') i++;
-    while (i < len && isdigit((unsigned char)s[i])) i++, digits++;
-    if (i < len && s[i] == '.') {
-        i++;
-        while (i < len && isdigit((unsigned char)s[i])) i++, digits++;
-    }
-    if (digits == 0) return 0;
-    if (i < len && (s[i] == 'e' || s[i] == 'E')) {
-        i++;
-        if (i < len && (s[i] == '+' || s[i] == '-')) i++;
-        size_t ed = 0;
-        while (i < len && isdigit((unsigned char)s[i])) i++, ed++;
-        if (ed == 0 || ed > 3) return 0;
-    }
-    return i == len;
-}
+/* a plain decimal (fuzz_util.h), sign + or - */
+static int plain_decimal(const char *s, size_t len) { return fuzz_plain_decimal(s, len, 1); }
 
 /* A token lineio must accept: plain decimal, finite, not under/overflowing. */
 static int good_token(const char *s, size_t len)

@@ -125,26 +125,10 @@ static int whole_number(const char *s, double *v)
     return end != s && *end == '\0' && isfinite(*v);
 }
 
-/* [-]digits[.digits][e[+-]digits]: the numbers every command must take */
+/* a plain decimal (fuzz_util.h, sign '-' only), finite: the numbers every command must take */
 static int plain_decimal(const char *s, double *v)
 {
-    size_t i = 0, digits = 0;
-    if (strlen(s) > 40) return 0;
-    if (s[i] == '-') i++;
-    while (isdigit((unsigned char)s[i])) i++, digits++;
-    if (s[i] == '.') {
-        i++;
-        while (isdigit((unsigned char)s[i])) i++, digits++;
-    }
-    if (digits == 0) return 0;
-    if (s[i] == 'e' || s[i] == 'E') {
-        i++;
-        if (s[i] == '+' || s[i] == '-') i++;
-        size_t ed = 0;
-        while (isdigit((unsigned char)s[i])) i++, ed++;
-        if (ed == 0 || ed > 3) return 0;
-    }
-    if (s[i] != '\0') return 0;
+    if (!fuzz_plain_decimal(s, strlen(s), 0)) return 0;
     errno = 0;
     *v = strtod(s, NULL);
     return errno == 0 && isfinite(*v);

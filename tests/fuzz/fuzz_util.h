@@ -28,6 +28,30 @@ static FILE *fuzz_report_stream;
         }                                                                                                     \
     } while (0)
 
+/* Whether s[0..len) is a plain decimal, [sign]digits[.digits][e[+-]digits] with at least one
+ * mantissa digit and at most 3 exponent digits, at most 40 characters: the form every parser
+ * must take. The sign may be '-', or also '+' when plus_ok. */
+static inline int fuzz_plain_decimal(const char *s, size_t len, int plus_ok)
+{
+    size_t i = 0, digits = 0;
+    if (len == 0 || len > 40) return 0;
+    if (s[i] == '-' || (plus_ok && s[i] == '+')) i++;
+    while (i < len && s[i] >= '0' && s[i] <= '9') i++, digits++;
+    if (i < len && s[i] == '.') {
+        i++;
+        while (i < len && s[i] >= '0' && s[i] <= '9') i++, digits++;
+    }
+    if (digits == 0) return 0;
+    if (i < len && (s[i] == 'e' || s[i] == 'E')) {
+        i++;
+        if (i < len && (s[i] == '+' || s[i] == '-')) i++;
+        size_t ed = 0;
+        while (i < len && s[i] >= '0' && s[i] <= '9') i++, ed++;
+        if (ed == 0 || ed > 3) return 0;
+    }
+    return i == len;
+}
+
 /* The input as a NUL-terminated string (it ends at the first NUL byte of the input). */
 #define FUZZ_TEXT_MAX 65536
 static inline const char *fuzz_text(const uint8_t *data, size_t size)
