@@ -113,15 +113,17 @@ int32_t ctl_div_round_sat(int64_t num, int64_t den);
 typedef struct {
     /* all three the weights of the degree-6 basis B_{i,6} (M = 6 after elevation), each
      * set stored minus its offset c = its middle weight w_3 (sum_i B_i = 1, so the sum is c +
-     * sum_{i != 3} (w_i - c) B_i: B_3's term is gone, and the basis rounding errors scale only
+     * sum_{i != 3} (w_i - c) B_i: B_3's term is zero, and the basis rounding errors scale only
      * with |w_i - c|) and doubled (with the doubled basis the dot kernel's sums are high
      * words, ctl_fast.c); weights i = 0, 1, 2, 4, 5, 6 in that order (w_3 - c = 0 is not
      * stored). The weights come first and off_hw right after them: the Thumb-2 dot-product
      * kernel (ctl_dots6, ctl_fast.c) addresses them from the struct's start (layout asserted
      * there). */
+    /* (the names give the unit of the sum each set gives: b in rad, h = -b' s' in rad/s,
+     * -b'' s'^2 in rad/s^2; the stored values are doubled, the type gives the format) */
     q2_29_t w0_rad[GAIT_NOUT][GAIT_MAX_DEGREE];       /* 2 (alpha_i - c) */
-    q5_26_t w1_rad[GAIT_NOUT][GAIT_MAX_DEGREE];       /* 2 (-M (alpha_{i+1} - alpha_i) s' - c), elevated 5 -> 6 */
-    q9_22_t w2_rad[GAIT_NOUT][GAIT_MAX_DEGREE];       /* 2 (-M (M-1) (2nd difference) s'^2 - c), elevated 4 -> 6 */
+    q5_26_t w1_rad_s[GAIT_NOUT][GAIT_MAX_DEGREE];     /* 2 (-M (alpha_{i+1} - alpha_i) s' - c), elevated 5 -> 6 */
+    q9_22_t w2_rad_s2[GAIT_NOUT][GAIT_MAX_DEGREE];    /* 2 (-M (M-1) (2nd difference) s'^2 - c), elevated 4 -> 6 */
     int64_t off_hw[GAIT_NOUT][3];                     /* c 2^32 + 2^31 of w0, w1, w2 (|c| < 2^31 - 2^10) */
     int32_t degree;                                   /* M; 0 when the gait is invalid */
     q2_29_t theta1_plus_rad;

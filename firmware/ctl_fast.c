@@ -121,8 +121,8 @@ static inline void basis6(q1_30_t s, int32_t B[6])
  * (ctl_prep.c), sum B_i <= 2^30 + 2^7: |acc| <= |c| 2^32 + 4 R (2^30 + 2^7) + 2^31 < 2^63. */
 #define DOT_OFF_BYTES 144 /* offsetof(ctl_prep_t, off_hw), w0_rad at 0: asserted below */
 _Static_assert(offsetof(ctl_prep_t, w0_rad) == 0 && offsetof(ctl_prep_t, off_hw) == DOT_OFF_BYTES, "dot kernel layout");
-_Static_assert(offsetof(ctl_prep_t, w1_rad) - offsetof(ctl_prep_t, w0_rad) == 48 &&
-                   offsetof(ctl_prep_t, w2_rad) - offsetof(ctl_prep_t, w0_rad) == 96,
+_Static_assert(offsetof(ctl_prep_t, w1_rad_s) - offsetof(ctl_prep_t, w0_rad) == 48 &&
+                   offsetof(ctl_prep_t, w2_rad_s2) - offsetof(ctl_prep_t, w0_rad) == 96,
                "dot kernel layout");
 #if defined(__GNUC__) && defined(__thumb2__)
 /* Thumb-2 (M3, M4F): the six basis values stay in r2-r7, the weights come four and two at a
@@ -163,7 +163,7 @@ __asm__(".section .text.ctl_dots6,\"ax\",%progbits\n\t"
      mul((w)[4], basis[4]) + mul((w)[5], basis[5]))
 static inline int64_t ctl_dot(const ctl_prep_t *p, const int32_t basis[6], int k, int j)
 {
-    const int32_t *w = (j == 0) ? p->w0_rad[k] : (j == 1) ? p->w1_rad[k] : p->w2_rad[k];
+    const int32_t *w = (j == 0) ? p->w0_rad[k] : (j == 1) ? p->w1_rad_s[k] : p->w2_rad_s2[k];
     return CTL_DOT6(w, p->off_hw[k][j]);
 }
 static inline void ctl_dots6(const ctl_prep_t *p, const int32_t basis[6], int32_t sum30[6])
@@ -217,8 +217,8 @@ static void __attribute__((noinline)) ends(const ctl_prep_t *p, q1_30_t s, int32
     const int i = s <= 0 ? 0 : GAIT_MAX_DEGREE - 1;
     for (int k = 0; k < 2; k++) {
         sum30[k] = hi32(p->off_hw[k][0]) + p->w0_rad[k][i] / 2;
-        sum30[2 + k] = hi32(p->off_hw[k][1]) + p->w1_rad[k][i] / 2;
-        sum30[4 + k] = hi32(p->off_hw[k][2]) + p->w2_rad[k][i] / 2;
+        sum30[2 + k] = hi32(p->off_hw[k][1]) + p->w1_rad_s[k][i] / 2;
+        sum30[4 + k] = hi32(p->off_hw[k][2]) + p->w2_rad_s2[k][i] / 2;
     }
 }
 
@@ -243,7 +243,7 @@ static inline bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], c
     /* dy feeds only the commands v and Lf^2 h: it saturates quietly like those (a stale
      * rate at an impact sends it past Q5.26); y is a model intermediate (numeric fault). */
     int quiet = 0;
-#pragma GCC unroll 2 /* straight-line (GCC and clang): measured 12 instructions fewer a tick on the M3 */
+#pragma GCC unroll 2 /* straight-line (GCC and clang): no loop counter, every offset a constant */
     for (int k = 0; k < 2; k++) {
         const int qa = (k == 0) ? 2 : 1; /* theta3 (torso), theta2 (swing) */
         const int32_t bk = sum30[k], hk = sum30[2 + k];
@@ -458,8 +458,8 @@ static inline void commands(const ctl_prep_t *p, const int32_t c[2], const int32
  * error <= 2^-29), and u = q 2^k with k = 65 - z - ea: shifted left when k > 0 (saturated to
  * int32 with the sign of n / det when it does not fit), rounded right when k < 0 (half up).
  * Relative error about 1e-8 (r's 7e-9 and the two roundings): at most 5e-6 N m below the
- * 512 N m the format holds. Instead of the exact 64-bit division (ctl_div_round_sat with
- * __udivmoddi4: ~84 instructions a call on the M4F). */
+ * 512 N m the format holds. About 20 instructions, where the exact 64-bit division
+ * (ctl_div_round_sat with __udivmoddi4) takes about 84 a call on the M4F. */
 static int32_t __attribute__((noinline)) div_wide(int64_t n, int32_t r, unsigned ea)
 {
     const int32_t h = hi32(n);
@@ -534,8 +534,8 @@ static ctl_err_t __attribute__((noinline, cold)) numeric(ctl_out_t *out, q1_30_t
     return CTL_ENUMERIC;
 }
 
-/* built for the MCUs with -frename-registers (RV32: + -fschedule-insns -fsched-pressure),
- * linker/mcu.mk: the same arithmetic, ~35 fewer register moves a tick on the M4F */
+/* built for the MCUs with -frename-registers (Thumb-2: + -O3; RV32: + -fschedule-insns
+ * -fsched-pressure), linker/mcu.mk: the same arithmetic with fewer register moves */
 ctl_err_t ctl_law_fast(const ctl_prep_t *p, const ctl_state_t *x, const ctl_trig_t *t, ctl_out_t *out)
 {
     const q5_26_t *dq = x->dq_rad_s;

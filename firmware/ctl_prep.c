@@ -84,7 +84,7 @@ static void __attribute__((noinline)) prepare(const gait_fx_t *g, const model_fx
             const int32_t d2m = psat(rs(d2[i], 22u), &bad);
             w[2][i] = psat(-mr(d2m, sp2, 27u), &bad);
         }
-        int32_t *dst[3] = {p->w0_rad[k], p->w1_rad[k], p->w2_rad[k]};
+        int32_t *dst[3] = {p->w0_rad[k], p->w1_rad_s[k], p->w2_rad_s2[k]};
         for (int j = 0; j < 3; j++) { /* offset c = the middle weight (B_3's term vanishes) */
             const int32_t c = w[j][CTL_MID];
             /* the dot kernel's sums are high words (ctl_fast.c): it needs R = max |w_i - c|

@@ -154,7 +154,7 @@ static inline void fw_est_read_channel(const hal_channel_t *c, q2_29_t *angle_ra
 }
 
 /* debounce_ticks and swap_phase_min by pointer: read where the swap rule needs them (fw_step
- * passes its configuration's; as values they were loaded before the relabel and kept in
+ * passes its configuration's; as values they would be loaded before the relabel and held in
  * registers or spilled across it) */
 /* theta1_min: NULL, or the least theta1 whose phase is >= *swap_phase_min
  * (fw_est_swap_theta1_min; the phase is non-decreasing in theta1, so s >= swap_phase_min

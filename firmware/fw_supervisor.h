@@ -8,7 +8,7 @@
 
 #include "fw.h"
 
-/* The two checks fw_step runs every tick, inline (the calls were a tenth of their cost). */
+/* The two checks fw_step runs every tick, inline (a call would be a tenth of their cost). */
 
 /* a in [-pi, pi): one unsigned compare (fw_estimator.h) */
 static inline bool fw_sup_angle_ok(q2_29_t a) { return fw_est_angle_in_range(a); }

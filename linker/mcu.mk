@@ -58,14 +58,14 @@ MCU_HAL_SRCS_rv32 := hal/mcu/start_rv32.S hal/mcu/startup_rv32.c hal/mcu/tick_cl
 MCU_CFLAGS := $(WARN) $(INC) -Ihal/mcu -Itests/mcu -O2 -g -ffreestanding -fno-common -ffunction-sections -fdata-sections \
               -fstack-usage -fno-tree-loop-distribute-patterns -nostdinc
 # code generation of the law (firmware/ctl_fast.c; the same arithmetic, the PIL checks it bit
-# for bit): GCC's register renaming after allocation (~35 fewer moves a tick on the M4F), on
-# RV32 also the first scheduling pass with register-pressure awareness (fewer spills). Per
-# object rather than __attribute__((optimize)), which GCC documents as for debugging only. -O3 on
-# Thumb-2: 16 instructions fewer a tick on the M4F (measured; the same arithmetic).
+# for bit): GCC's register renaming after allocation (it removes register moves the allocator
+# leaves in the law), on RV32 also the first scheduling pass with register-pressure awareness
+# (fewer spills), and -O3 on Thumb-2 (a shorter step on the M4F: `make bench`). Per object
+# rather than __attribute__((optimize)), which GCC documents as for debugging only.
 $(foreach v,m4f m4f-hw m3,$(MCU_BUILD)/$(v)/obj/firmware/ctl_fast.o): MCU_OBJ_CFLAGS := -O3 -frename-registers
 $(MCU_BUILD)/rv32/obj/firmware/ctl_fast.o: MCU_OBJ_CFLAGS := -fschedule-insns -fsched-pressure -frename-registers
 # the drive link's protocol and policy (firmware/can_*.c) run once a tick outside fw_step: built
-# for size (-Os: 800 B less flash in the chip's control image, which holds the 16 KiB goal)
+# for size (-Os: it keeps the chip's control image within the 16 KiB flash goal)
 $(foreach v,$(MCU_VARIANTS),$(foreach f,can_policy can_proto can_imu,$(MCU_BUILD)/$(v)/obj/firmware/$(f).o)): MCU_OBJ_CFLAGS := -Os
 # and the set-up (firmware/ctl_prep.c, fw_init.c: at fw_init and on new model parameters only)
 $(foreach v,$(MCU_VARIANTS),$(foreach f,ctl_prep fw_init,$(MCU_BUILD)/$(v)/obj/firmware/$(f).o)): MCU_OBJ_CFLAGS := -Os

@@ -42,7 +42,7 @@ static ref_ctl_cfg_t ref_cfg(ref_law_t law)
  * test_ctl_bezier) and (3) the ds/dtheta1 constant, rounded to Q5.26 (relative 1e-8).
  * Propagated through (Lg Lf h)^-1 (entries <= 5 near the gait) and
  * |v - Lf^2 h| <= ~60, each contributes a few 1e-6 to 1e-5 N m; we allow 2e-4 N m
- * (840 LSB of Q9.22, 3e-6 of u_max; measured worst about 2e-5). y: 16 LSB of Q2.29;
+ * (840 LSB of Q9.22, 3e-6 of u_max; the test prints the measured worst). y: 16 LSB of Q2.29;
  * dy: 1e-6 rad/s.
  */
 #define TOL_U_NM 2e-4
@@ -122,7 +122,7 @@ static void ydd_from_model(const ref_gait_t *rg, const double q[3], const double
  * The decoupling itself: applying the fixed-point u to the double model gives
  * y_ddot = v exactly in exact arithmetic (hzd), and y_ddot = v - H D^-1 C dq for ctc
  * (its documented neglected term). Tolerance: u is within 2e-4 N m of exact (above),
- * |D^-1 B| <= 2.1 and |H| <= ~4, so y_ddot is within 2e-3 rad/s^2 (measured ~4e-6).
+ * |D^-1 B| <= 2.1 and |H| <= ~4, so y_ddot is within 2e-3 rad/s^2 (the test prints the measured worst).
  */
 static void test_closed_loop_gives_ydd_equal_v(void **state)
 {

@@ -155,8 +155,8 @@ static void bound(const gait_fx_t *g, const ctl_prep_t *p, const model_fx_params
         double R[3] = {0, 0, 0};
         for (int i = 0; i < GAIT_MAX_DEGREE; i++) {
             R[0] = fmax(R[0], fabs(p->w0_rad[kk][i] * 0.5 * P29));
-            R[1] = fmax(R[1], fabs(p->w1_rad[kk][i] * 0.5 * P26));
-            R[2] = fmax(R[2], fabs(p->w2_rad[kk][i] * 0.5 * P22));
+            R[1] = fmax(R[1], fabs(p->w1_rad_s[kk][i] * 0.5 * P26));
+            R[2] = fmax(R[2], fabs(p->w2_rad_s2[kk][i] * 0.5 * P22));
         }
         ef->y[kk] = R[0] * E6 + LSB(29);
         ef->h[kk] = R[1] * E6 + (1.0 + 0.5 * x.s_p) * LSB(26);

@@ -108,8 +108,9 @@ static void first_swap(hal_sim_contact_t sw, uint64_t *impact_tick, uint64_t *sw
 /* Theta rule: the book gait's swing foot is below the ground from s ~ 0.77 on. The switch
  * model that follows the rule (AUTO = IMPACT here) closes only at the rule's impact, so the
  * firmware swaps on the first tick that sees it (the old stance foot's switch opens in that
- * same tick), never before. The height switch
- * (the old model) makes it swap before the impact: the bug this fixes. */
+ * same tick), never before. The height switch (HAL_SIM_CONTACT_HEIGHT) makes it swap
+ * before the impact (asserted below): that is why the theta rule uses the switch model that
+ * follows the rule. */
 static void test_theta_rule_contact_switch_follows_the_impact(void **st)
 {
     (void)st;

@@ -53,7 +53,7 @@ seq=$(cut -d" " -f3 $L | cut -c1-6 | awk '
     END {print ok + 0, bad + 0}')
 echo "     walk: $ticks plant ticks; ticks in the expected order, others: $seq"
 check "walk: the capture is complete (candump -d reports no dropped frame)" '[ "$(drops $L)" = 0 ]'
-check "walk: every tick is command A, reply A, command B, reply B, IMU ($ticks ticks)" '[ "$seq" = "$ticks 0" ]'
+check "walk: every tick is one command and one reply per drive, each reply after its command, then the IMU frame ($ticks ticks)" '[ "$seq" = "$ticks 0" ]'
 check "walk: frame counts: $ticks IMU, 2 x $ticks replies" '[ $(cnt " 080#" $L) = $ticks ] && [ $(cnt " 000#" $L) = $((2 * ticks)) ]'
 # Decode the torque commands back: the command of host loop k follows the (k+1)-th IMU
 # frame; t = raw * 130 / 4095 - 65; the logged uA/uB (fw telemetry) within one LSB + rounding.
