@@ -133,11 +133,11 @@ typedef struct {
     /* model and gain constants in the form a tick uses them (negated, scaled, with the
      * rounding half folded in), so that each is one load into a multiply-accumulate: */
     q9_22_t ng1c, ng3c;                               /* -g1c, -g3c */
-    int32_t ef_q25, nef_q25;                          /* ef, -ef in Q.25 (rounded) */
+    int32_t ef_q25, nef_q25;                          /* ef, -ef in Q6.25 (rounded) */
     q4_27_t ncf13;                                    /* -cf13 */
     q7_24_t np12, np13;                               /* -p12, -p13 */
-    int32_t p0_q20;                                   /* p0 in Q.20 (det D's format, rounded) */
-    int64_t a00_q56, a11_q56;                         /* inv_d33, -inv_d22 in Q.56 plus the high word's rounding half 2^31 */
+    int32_t p0_q20;                                   /* p0 in Q11.20 (det D's format, rounded) */
+    int64_t a00_q56, a11_q56;                         /* inv_d33, -inv_d22 in Q7.56 plus the high word's rounding half 2^31 */
     q16_15_t nkp, nkd8;                               /* -Kp, -8 Kd (raw: Kd < 8192 /s, else bad) */
     q4_27_t ninv_d33, ninv_d22;                       /* -1/D33, -1/D22 */
     /* the law: C dq (eq 4) = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2) with k12 = cdq12

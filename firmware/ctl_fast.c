@@ -45,13 +45,13 @@
 #include "fx_mulh.h"
 
 /* sin and cos of theta1 - theta2 and theta1 - theta3 by the difference identities
- * sin(a - b) = sa cb - ca sb, cos(a - b) = ca cb + sa sb, in Q2.28: each product rounded at
- * 2^32 (fx_mulh.h: Q1.30 x Q1.30 = Q.60 -> Q.28; one instruction each on the M4F). Error:
+ * sin(a - b) = sa cb - ca sb, cos(a - b) = ca cb + sa sb, in Q3.28: each product rounded at
+ * 2^32 (fx_mulh.h: Q1.30 x Q1.30 = Q3.60 -> Q3.28; one instruction each on the M4F). Error:
  * two roundings (1/2 LSB each) plus the inputs' (FX_TRIG_MAX_ERR_LSB = 2 LSB of Q1.30 =
- * 1/2 LSB of Q.28, weighted by |sa| + |ca| <= sqrt 2 and |sb| + |cb| <= sqrt 2): <= 2.5 LSB
- * of Q.28 (9.3e-9). Range: |.| <= 2^28 + 3 (no wrap in the accumulation). */
+ * 1/2 LSB of Q3.28, weighted by |sa| + |ca| <= sqrt 2 and |sb| + |cb| <= sqrt 2): <= 2.5 LSB
+ * of Q3.28 (9.3e-9). Range: |.| <= 2^28 + 3 (no wrap in the accumulation). */
 typedef struct {
-    int32_t s12, c12, s13, c13; /* Q2.28 */
+    int32_t s12, c12, s13, c13; /* Q3.28 */
 } ctl_diff_t;
 static inline void trig_diff(const ctl_trig_t *t, ctl_diff_t *d)
 {
@@ -77,8 +77,8 @@ static inline uint32_t umh(uint32_t a, uint32_t b)
  *   B0 = t^4 t^2, B1 = 6 u t^4, B2 = 15 u^2 t^2, B4 = 15 u^2 s^2, B5 = 6 u s^4,
  *   B6 = s^4 s^2  (t^4 = t^2 t^2, s^4 = s^2 s^2), returned in the order B0, B1, B2, B4, B5, B6.
  * Formats: s^2, t^2, s^4, t^4 in Q1.30; u <= 1/4 and u^2 <= 1/16 leave room for finer
- * ones: u in Q.32 (< 2^30) and u^2 in Q.34 (< 2^30), so B1, B5 (Q.32 x Q1.30 = Q.62 -> Q1.30)
- * round at 2^32 and B2, B4 (Q.64 -> Q1.30) at 2^34. Each product is
+ * ones: u in Q0.32 (< 2^30) and u^2 with an LSB of 2^-34 (< 2^30), so B1, B5 (Q0.32 x Q1.30 = Q1.62 -> Q1.30)
+ * round at 2^32 and B2, B4 (Q0.64 -> Q1.30) at 2^34. Each product is
  * rounded once (half up, 0.5 LSB of its format), the binomial factor applied after the
  * last rounding. Errors in LSB of Q1.30: s^2, t^2 0.5; s^4, t^4 1.5; u 0.125; u^2 0.094; so
  * |err B_i| <= 2.5, 6.0, 9.4, -, 9.4, 6.0, 2.5 (sum 35.8 LSB = 3.3e-8).
@@ -86,7 +86,7 @@ static inline uint32_t umh(uint32_t a, uint32_t b)
  * is the same value as one operand scaled by 2^k rounded at 2^32, and for 0 < s < 1 the
  * scaled operands fit uint32: S = 4 s, T = 4 t = 2^32 - S (< 2^32), 4 s^2, 4 t^2 (s^2, t^2 <=
  * 2^30 - 2), 2 u (u <= 2^30), 4 s^4, 4 t^4; round(p / 2^34) = (hi + 2) >> 2 for p = hi
- * 2^32 + lo. For 0 < s < 1 only (returned doubled, Q.31:
+ * 2^32 + lo. For 0 < s < 1 only (returned doubled, Q0.31:
  * the dot kernel's sums are then high words); the ends s = 0, s = 1 (the unit vectors) are
  * taken by the caller (outputs); s is clamped to [0, 1] (ctl_phase, fw_est). */
 static inline void basis6(q1_30_t s, int32_t B[6])
@@ -94,16 +94,16 @@ static inline void basis6(q1_30_t s, int32_t B[6])
     uint32_t s1 = (uint32_t)s;
     OPAQUE(s1); /* GCC 12 knows s > 0 here and widens S s1 as signed: umull + mla */
     const uint32_t t1 = (uint32_t)ONE30 - s1, S = s1 << 2, T = 0u - S;
-    const uint32_t u = umh(S, T);                    /* Q.32 */
+    const uint32_t u = umh(S, T);                    /* Q0.32 */
     /* the products whose scaled operands are below 2^31 as signed ones (fx_mulhr: the same
      * value, round(a b / 2^32) ties up, for a, b >= 0; one SMMULR on the M4F): a x 4b = 2a x 2b */
     const int32_t s1x = (int32_t)(s1 * 2u), t1x = (int32_t)(t1 * 2u); /* < 2^31 */
     const uint32_t s2 = (uint32_t)fx_mulhr(s1x, s1x), t2 = (uint32_t)fx_mulhr(t1x, t1x); /* Q1.30 */
     const int32_t s2x = (int32_t)(s2 * 2u), t2x = (int32_t)(t2 * 2u); /* s^2, t^2 <= 2^30 - 2 */
     const uint32_t s4 = (uint32_t)fx_mulhr(s2x, s2x), t4 = (uint32_t)fx_mulhr(t2x, t2x);
-    const uint32_t u2 = umh(u << 1, u << 1);         /* Q.34 (u = 2^30 at s = 1/2: unsigned) */
+    const uint32_t u2 = umh(u << 1, u << 1);         /* LSB 2^-34 (u = 2^30 at s = 1/2: unsigned) */
     const uint64_t p2 = (uint64_t)u2 * t2, p4 = (uint64_t)u2 * s2;
-    /* 2 B_i (Q.31; B_i < 1 for 0 < s < 1, so 2 B_i < 2^31): the factor 2 with the binomial */
+    /* 2 B_i (Q0.31; B_i < 1 for 0 < s < 1, so 2 B_i < 2^31): the factor 2 with the binomial */
     B[0] = (int32_t)(2u * (uint32_t)fx_mulhr((int32_t)(t4 * 2u), t2x));
     B[1] = (int32_t)(12u * (uint32_t)fx_mulhr((int32_t)u, (int32_t)t4));
     B[2] = (int32_t)(30u * (((uint32_t)(p2 >> 32) + 2u) >> 2));
@@ -250,7 +250,7 @@ static inline bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], c
         c[k] = sum30[4 + k];
         if (__builtin_expect(!sub_ok(q[qa], bk, &out->y_rad[k]), 0)) return false;
         out->h1_rad[k] = hk;
-        /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q.52 rounded to Q5.26 (|.| < 2^37), + dq_a;
+        /* dy = h dtheta1 + dq_a: Q5.26 x Q5.26 = Q11.52 rounded to Q5.26 (|.| < 2^37), + dq_a;
          * the same value as rounding (h dtheta1 + dq_a 2^26) / 2^26 (an exact multiple of
          * 2^26 adds after the rounding), without the second product */
         out->dy_rad_s[k] = sat(mr(hk, dq[0], 26u) + dq[qa], &quiet);
@@ -260,8 +260,8 @@ static inline bool outputs(const ctl_prep_t *p, q1_30_t s, const q2_29_t q[3], c
 
 /* Stage 2, the bias: C dq (eq 4) + G (eq 5), Q9.22 N m, summed in int64 and the row
  * saturated once; C dq from the preparation's coefficients (ctl_prep_t cdq12, cdq13: 0 for
- * CTC, so C dq = 0 exactly and the bias is G). G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q.52 rounded at
- * 2^32 to Q.20 (fx_mulhr; |.| < 2^29), then x 4 (exact) into Q9.22: 1/2 LSB of Q.20 =
+ * CTC, so C dq = 0 exactly and the bias is G). G = (-g1c s1, g2c s2, -g3c s3): Q9.22 x Q1.30 = Q11.52 rounded at
+ * 2^32 to Q11.20 (fx_mulhr; |.| < 2^29), then x 4 (exact) into Q9.22: 1/2 LSB of Q11.20 =
  * 4.8e-7 N m per entry (negated constants from ctl_prep.c). False: an entry or a row beyond
  * +-512 N m (a numeric fault). */
 static inline bool bias(const ctl_prep_t *p, const ctl_trig_t *t, const ctl_diff_t *td, const q5_26_t dq[3],
@@ -275,12 +275,12 @@ static inline bool bias(const ctl_prep_t *p, const ctl_trig_t *t, const ctl_diff
     int32_t b3 = (int32_t)((uint32_t)fx_mulhr(p->ng3c, t->sin_q[2]) * 4u);
     /* C dq = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2), k = cdq sin (cdq = d12c, d13c:
      * eq 4).
-     * dq_i^2: Q5.26 x Q5.26 = Q.52 -> Q11.20 from the high word (|dq| < 32 rad/s, so
+     * dq_i^2: Q5.26 x Q5.26 = Q11.52 -> Q11.20 from the high word (|dq| < 32 rad/s, so
      * dq^2 < 1024 < 2^11: never saturates; rounding 2^-21 (rad/s)^2).
-     * k: Q6.25 x Q.30 (the Q2.28 sine x 4, exact) = Q.55 -> Q.23 (|k| < 2^29.1). */
+     * k: Q6.25 x Q1.30 (the Q3.28 sine x 4, exact) = Q8.55 -> Q8.23 (|k| < 2^29.1). */
     const int32_t w1 = fx_mulhr(dq[0], dq[0]), w2 = fx_mulhr(dq[1], dq[1]), w3 = fx_mulhr(dq[2], dq[2]);
     const int32_t k12 = fx_mulhr(p->cdq12, td->s12 * 4), k13 = fx_mulhr(p->cdq13, td->s13 * 4);
-    /* k dq^2: Q.23 x Q11.20 = Q.43 (< 2^59.1) -> Q9.22; each C dq entry and each row
+    /* k dq^2: Q8.23 x Q11.20 = Q20.43 (< 2^59.1) -> Q9.22; each C dq entry and each row
      * must fit (beyond +-512 N m: a numeric fault) */
     const int64_t c1 = rs(mac(mul(k13, w3), -k12, w2), 21u); /* |k12| < 2^30: -k12 fits */
     const int64_t c2 = mr(k12, w1, 21u), c3 = mr(k13, w1, 21u);
@@ -325,25 +325,25 @@ typedef struct {
 static inline bool solve_d(const ctl_prep_t *p, const ctl_diff_t *td, const int32_t be[3], ctl_dinv_t *d)
 {
     const model_fx_params_t *mp = &p->model;
-    /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3), Q.20: c^2 from the Q2.28 cosines x 4 (Q.30,
-     * exact; |.| <= 2^30 + 12): Q.60 -> Q.28 (fx_mulhr, 1/2 LSB); -p (Q7.24) x c^2 (Q.28) =
-     * Q.52 -> Q.20, accumulated on p0 in Q.20 (ctl_prep.c; each term < 2^27: no wrap).
+    /* det D = p0 - p12 c12^2 - p13 c13^2 (eq 3), Q11.20: c^2 from the Q3.28 cosines x 4 (Q1.30,
+     * exact; |.| <= 2^30 + 12): Q3.60 -> Q3.28 (fx_mulhr, 1/2 LSB); -p (Q7.24) x c^2 (Q3.28) =
+     * Q11.52 -> Q11.20, accumulated on p0 in Q11.20 (ctl_prep.c; each term < 2^27: no wrap).
      * For any q det lies in [p0 - p12 - p13, p0] (default model: [50.8, 97.7]). */
-    const int32_t c12x = td->c12 * 4, c13x = td->c13 * 4; /* Q.30 */
+    const int32_t c12x = td->c12 * 4, c13x = td->c13 * 4; /* Q1.30 */
     const int32_t c12sq = fx_mulhr(c12x, c12x), c13sq = fx_mulhr(c13x, c13x);
-    const int32_t det = fx_mlahr(fx_mlahr(p->p0_q20, p->np12, c12sq), p->np13, c13sq); /* Q.20 */
+    const int32_t det = fx_mlahr(fx_mlahr(p->p0_q20, p->np12, c12sq), p->np13, c13sq); /* Q11.20 */
     if (__builtin_expect(det <= 0, 0)) return false;
     unsigned ed = 0;
     const int32_t rd = ctl_recip((uint32_t)det, &ed); /* 1/det_raw = rd 2^-ed */
-    /* cofactor terms, Q.25: Q4.27 constant x Q.30 cosine = Q.57 -> Q.25 (|.| < 2^29: the
+    /* cofactor terms, Q6.25: Q4.27 constant x Q1.30 cosine = Q6.57 -> Q6.25 (|.| < 2^29: the
      * constants are < 16, model_fx.h), nk3 = -k3 */
     const int32_t k2 = fx_mulhr(mp->cf12, c12x), nk3 = fx_mulhr(p->ncf13, c13x);
-    /* -ef - k3, -k2 - k3 (Q.25; |ef|, |cf| < 8 so |.| < 2^29: no overflow) */
+    /* -ef - k3, -k2 - k3 (Q6.25; |ef|, |cf| < 8 so |.| < 2^29: no overflow) */
     const int32_t n1 = p->nef_q25 + nk3, n2 = nk3 - k2;
-    /* n(bias) = ef b1 + k2 b2 - k3 b3: Q.25 x Q9.22 = Q.47 (< 2^61) -> Q.19 */
+    /* n(bias) = ef b1 + k2 b2 - k3 b3: Q6.25 x Q9.22 = Q16.47 (< 2^61) -> Q12.19 */
     const int64_t nb47 = rs(mac(mac(mul(p->ef_q25, be[0]), k2, be[1]), nk3, be[2]), 28u);
     if (__builtin_expect(!fits(nb47), 0)) return false;
-    /* x1 = n / det: n R 2^-ed 2^20 (det Q.20): Q.25 n -> Q2.29 and Q.19 nb -> Q8.23 both
+    /* x1 = n / det: n R 2^-ed 2^20 (det Q11.20): Q6.25 n -> Q2.29 and Q12.19 nb -> Q8.23 both
      * need >> (ed - 24): >= 32 for det D >= 32 (default model: 32 or 33) */
     int32_t m1, m2, mb; /* locals (not d's fields): only the slow path takes their addresses */
     const unsigned kd = recip_k(ed - 24u);
@@ -366,12 +366,12 @@ static inline bool solve_d(const ctl_prep_t *p, const ctl_diff_t *td, const int3
  * Q5.26). The rows of D x = b below x1 are x2 = b2 / D22 + e12 x1, x3 = b3 / D33 - e13 x1
  * (eq 3: e12 = r12 c12, e13 = r13 c13), so with H = [[h0, 0, 1], [h1, 1, 0]]
  *   H D^-1 b = (g0 x1 + b3 / D33, g1 x1 + b2 / D22),  g0 = h0 - e13, g1 = h1 + e12,
- * g in Q5.26 (e (Q.25) x 2 exactly), returned in g. False: |g| >= 16 or the determinant
+ * g in Q5.26 (e (Q6.25) x 2 exactly), returned in g. False: |g| >= 16 or the determinant
  * beyond Q5.26 (a numeric fault; near the gait |g| < 5). */
 static inline bool decoupling(const ctl_prep_t *p, const ctl_diff_t *td, const ctl_dinv_t *d, ctl_out_t *out,
                               int32_t g[2])
 {
-    /* e12 = r12 c12, e13 = r13 c13: Q4.27 x Q.30 = Q.57 -> Q.25 (|.| < 2^29) */
+    /* e12 = r12 c12, e13 = r13 c13: Q4.27 x Q1.30 = Q6.57 -> Q6.25 (|.| < 2^29) */
     const int32_t e12 = fx_mulhr(p->model.r12, td->c12 * 4), e13 = fx_mulhr(p->model.r13, td->c13 * 4);
     /* g = h -+ 2 e taken modulo 2^32: it lies in [-2^30, 2^30) (|g| < 16, x2_ok) exactly when
      * the true sum does, because the true sum stays inside (-3 2^30, 3 2^30), where wrapping
@@ -381,8 +381,8 @@ static inline bool decoupling(const ctl_prep_t *p, const ctl_diff_t *td, const c
     const int32_t g1 = (int32_t)((uint32_t)out->h1_rad[1] + (uint32_t)e12 * 2u);
     int32_t g0x, g1x;
     if (__builtin_expect(!(x2_ok(g0, &g0x) && x2_ok(g1, &g1x)), 0)) return false;
-    /* Q4.27 x Q2.29 = Q.56, its high word; the constants 1/D33 and -1/D22 (Q4.27) enter at
-     * Q.56 with the rounding half (a00_q56, a11_q56; |.| < 2^61, and |g m| < 2^62: the sum
+    /* Q4.27 x Q2.29 = Q7.56, its high word; the constants 1/D33 and -1/D22 (Q4.27) enter at
+     * Q7.56 with the rounding half (a00_q56, a11_q56; |.| < 2^61, and |g m| < 2^62: the sum
      * fits int64). One rounding per entry; every entry fits. */
     const int32_t a00 = hi32(mac(p->a00_q56, g0x, d->m1)), a01 = hi32(mac(p->a00_q56, g0x, d->m2));
     const int32_t a10 = hi32(mac(HALF32, g1x, d->m1)), a11 = hi32(mac(p->a11_q56, g1x, d->m2));
@@ -390,7 +390,7 @@ static inline bool decoupling(const ctl_prep_t *p, const ctl_diff_t *td, const c
     out->lglfh[0][1] = a01;
     out->lglfh[1][0] = a10;
     out->lglfh[1][1] = a11;
-    /* det: Q.48 products -> Q5.26. A difference of two int32 x int32 products never
+    /* det: Q15.48 products -> Q5.26. A difference of two int32 x int32 products never
      * overflows int64: a b <= 2^62 and c d >= -2^62 + 2^31, so |a b - c d| <= 2^63 - 2^31 */
     const int64_t d26 = rs(mul(a00, a11) - mul(a01, a10), 22u);
     if (__builtin_expect(!fits(d26), 0)) return false;
@@ -402,9 +402,9 @@ static inline bool decoupling(const ctl_prep_t *p, const ctl_diff_t *td, const c
 
 /* Output k's Lf^2 h = c dtheta1^2 - H_k D^-1 bias, Q8.23, saturating quietly (*clipped),
  * H_k D^-1 bias = g x1 + b_a / D_aa. For |dtheta1| < 4 rad/s (sq27 = round(dtheta1^2 2^27),
- * < 2^29; walking: < 3 rad/s) in one accumulation rounded once: c (Q9.22) x sq27 = Q.49
- * (< 2^60), -g (Q5.26, |g| < 16) x x1 (Q8.23) = Q.49 (< 2^61), -inv_d (Q4.27) x b_a (Q9.22)
- * = Q.49 (< 2^62): |sum| < 2^63. Beyond, c dtheta1^2 is formed first (Q8.23, dq0sq =
+ * < 2^29; walking: < 3 rad/s) in one accumulation rounded once: c (Q9.22) x sq27 = Q14.49
+ * (< 2^60), -g (Q5.26, |g| < 16) x x1 (Q8.23) = Q14.49 (< 2^61), -inv_d (Q4.27) x b_a (Q9.22)
+ * = Q14.49 (< 2^62): |sum| < 2^63. Beyond, c dtheta1^2 is formed first (Q8.23, dq0sq =
  * round(dtheta1^2 2^23), saturating) and then the rest subtracted. */
 static inline q8_23_t lf2h_fast(int32_t c, int32_t sq27, q5_26_t g, q8_23_t x1, int32_t ninv_d, q9_22_t b_a,
                                 int *clipped)
@@ -414,12 +414,12 @@ static inline q8_23_t lf2h_fast(int32_t c, int32_t sq27, q5_26_t g, q8_23_t x1, 
 static q8_23_t lf2h_wide(int32_t c, int32_t dq0, q5_26_t g, q8_23_t x1, q4_27_t inv_d, q9_22_t b_a, int *clipped)
 {
     const int32_t dq0sq = sat(mr(dq0, dq0, 29u), clipped); /* Q8.23 */
-    const int32_t curv = sat(mr(c, dq0sq, 22u), clipped); /* Q9.22 x Q8.23 = Q.45 -> Q8.23 */
+    const int32_t curv = sat(mr(c, dq0sq, 22u), clipped); /* Q9.22 x Q8.23 = Q18.45 -> Q8.23 */
     return sat((int64_t)curv - rs(mac(mul(g, x1), inv_d, b_a), 26u), clipped);
 }
 
 /* Output k's v = -Kp y - Kd dy and w = v - Lf^2 h (returned), Q8.23, saturating quietly:
- * Q16.15 x Q2.29 = Q.44; 8 Kd (Q16.15) x Q5.26 = Q.44; < 2^61 each; -Kp and -8 Kd from
+ * Q16.15 x Q2.29 = Q19.44; 8 Kd (Q16.15) x Q5.26 = Q19.44; < 2^61 each; -Kp and -8 Kd from
  * ctl_prep.c. */
 static inline q8_23_t command(const ctl_prep_t *p, ctl_out_t *out, int k, q8_23_t lf2h, int *clipped)
 {
@@ -450,7 +450,7 @@ static inline void commands(const ctl_prep_t *p, const int32_t c[2], const int32
     w[1] = command(p, out, 1, l1, &clipped);
 }
 
-/* u = n / det (Q9.22) for a Cramer numerator n (Q.47, int64) too large for the Q.25 path
+/* u = n / det (Q9.22) for a Cramer numerator n (Q16.47, int64) too large for the Q6.25 path
  * (|n| >= 2^53 - 2^21, so its high word h has |h| >= 2^21 - 1), with 1 / det = r 2^-ea (det
  * Q5.26, r signed): u = 2 n r 2^-ea. n is normalised from its high word: z = clz(|h|) - 1 in
  * [0, 10] (for h < 0 the leading ones, clz(~h)), nh = floor(n 2^z / 2^32) in +-[2^30, 2^31)
@@ -490,8 +490,8 @@ static inline ctl_err_t torques(ctl_out_t *out, const q8_23_t w[2])
         out->u_nm[1] = 0;
         return CTL_ESINGULAR;
     }
-    /* numerators Q7.24 x Q8.23 = Q.47 (a difference of two int32 products: no overflow, see
-     * decoupling) -> Q.25 */
+    /* numerators Q7.24 x Q8.23 = Q16.47 (a difference of two int32 products: no overflow, see
+     * decoupling) -> Q6.25 */
     const int64_t n0 = mul(a11, w[0]) - mul(a01, w[1]);
     const int64_t nn1 = mul(a00, w[1]) - mul(a10, w[0]);
     const int64_t u0n = rs(n0, 22u), u1n = rs(nn1, 22u);
@@ -505,7 +505,7 @@ static inline ctl_err_t torques(ctl_out_t *out, const q8_23_t w[2])
         out->u_nm[1] = div_wide(nn1, rs_a, ea);
         return CTL_OK;
     }
-    /* u = n / det: Q.25 n R 2^-ea 2^26 -> Q9.22: >> (ea - 23) (>= 32 for |det| >= 0.25: the
+    /* u = n / det: Q6.25 n R 2^-ea 2^26 -> Q9.22: >> (ea - 23) (>= 32 for |det| >= 0.25: the
      * gaits' range, one product each); below, a |u| >= 512 N m saturates (the sign of
      * n / det) and is clipped by ctl_saturate like any other */
     const int32_t n0q = lo32(u0n), n1q = lo32(u1n);

@@ -39,7 +39,7 @@ static int32_t h_row(q5_26_t h_k, int k, const int32_t x[3], unsigned shift)
 }
 
 /* s, y, H's first column, dy = H q' and the curvature term -b''(s) (s' dtheta1)^2 of Lf^2 h
- * (Q.46, exact product: Lf^2 h is rounded and saturated once, in linearise). */
+ * (Q17.46, exact product: Lf^2 h is rounded and saturated once, in linearise). */
 static void outputs(const gait_fx_t *gait, const q2_29_t q_rad[3], const q5_26_t dq_rad_s[3], ctl_out_t *out,
                     int64_t curv_q46[2])
 {
@@ -53,7 +53,7 @@ static void outputs(const gait_fx_t *gait, const q2_29_t q_rad[3], const q5_26_t
         out->y_rad[k] = fx_sub(q_rad[qa], b.b_rad);
         out->h1_rad[k] = fx_neg(fx_mul(b.db_ds_rad, gait->ds_dtheta1_per_rad, 26u));
         out->dy_rad_s[k] = h_row(out->h1_rad[k], k, dq_rad_s, 26u);
-        curv_q46[k] = -(int64_t)b.d2b_ds2_rad * sdot2; /* Q8.23 x Q8.23 = Q.46, |.| <= 2^62 */
+        curv_q46[k] = -(int64_t)b.d2b_ds2_rad * sdot2; /* Q8.23 x Q8.23 = Q17.46, |.| <= 2^62 */
     }
 }
 
@@ -121,8 +121,8 @@ static ctl_err_t linearise(const gait_fx_t *gait, const model_fx_params_t *model
     if (model_fx_solve(model, &in, bias_nm, d_inv_bias) != MODEL_FX_OK) return numeric(out);
     q8_23_t w[2];
     for (int k = 0; k < 2; k++) {
-        /* Lf^2 h = -b'' (s' dtheta1)^2 - H D^-1 bias: H_k D^-1 bias (Q5.26 x Q8.23 = Q.49) rounded
-         * to Q.46 (|.| < 2^58), the difference (< 2^63) rounded and saturated once into Q8.23 */
+        /* Lf^2 h = -b'' (s' dtheta1)^2 - H D^-1 bias: H_k D^-1 bias (Q5.26 x Q8.23 = Q14.49) rounded
+         * to Q17.46 (|.| < 2^58), the difference (< 2^63) rounded and saturated once into Q8.23 */
         const int64_t hdb_q46 = ctl_round_shift64(h_row64(out->h1_rad[k], k, d_inv_bias), 3u);
         out->lf2h_rad_s2[k] = fx_sat32(ctl_round_shift64(curv_q46[k] - hdb_q46, 23u));
         /* v = -Kp y - Kd dy */

@@ -11,7 +11,7 @@ static int64_t div_rnd(int64_t n, int64_t d) { return n >= 0 ? (2 * n + d) / (2 
 
 /* Degree elevation of a Bezier curve from degree m to GAIT_MAX_DEGREE, in place (the same
  * polynomial): a'_i = (i a_{i-1} + (n + 1 - i) a_i) / (n + 1), each step rounded to
- * nearest. Used on Q.45 points (16 guard bits below Q2.29; |a| < 2^55): each step rounds by
+ * nearest. Used on Q18.45 points (16 guard bits below Q2.29; |a| < 2^55): each step rounds by
  * 2^-46, negligible against the int32 weights derived from them. Prep time only. */
 static void elevate(int64_t a[GAIT_MAX_DEGREE + 1], int32_t m)
 {
@@ -53,7 +53,7 @@ static void __attribute__((noinline)) prepare(const gait_fx_t *g, const model_fx
     p->np12 = psat(-(int64_t)model->p12, &bad);
     p->np13 = psat(-(int64_t)model->p13, &bad);
     p->p0_q20 = psat(rs(model->p0, 4u), &bad);
-    p->a00_q56 = (int64_t)model->inv_d33 * ((int64_t)1 << 29) + ((int64_t)1 << 31); /* Q4.27 -> Q.56: < 2^60 */
+    p->a00_q56 = (int64_t)model->inv_d33 * ((int64_t)1 << 29) + ((int64_t)1 << 31); /* Q4.27 -> Q7.56: < 2^60 */
     p->a11_q56 = -(int64_t)model->inv_d22 * ((int64_t)1 << 29) + ((int64_t)1 << 31);
     p->ninv_d33 = psat(-(int64_t)model->inv_d33, &bad);
     p->ninv_d22 = psat(-(int64_t)model->inv_d22, &bad);
@@ -62,7 +62,7 @@ static void __attribute__((noinline)) prepare(const gait_fx_t *g, const model_fx
     const int32_t sp2 = psat(mr(g->ds_dtheta1_per_rad, g->ds_dtheta1_per_rad, 26u), &bad); /* Q5.26 */
     const int64_t mm = GAIT_MAX_DEGREE;
     for (int k = 0; k < GAIT_NOUT; k++) {
-        /* a: alpha (Q.45, |a| < 2^47) elevated to degree M = 6; d1: M (a_{i+1} - a_i), the
+        /* a: alpha (Q18.45, |a| < 2^47) elevated to degree M = 6; d1: M (a_{i+1} - a_i), the
          * degree-5 points of b' (< 2^51); d2: M (M - 1) (a_{i+2} - 2 a_{i+1} + a_i), the
          * degree-4 points of b'' (< 2^54); both elevated to degree 6 so that one basis
          * serves all three sums (elevation keeps each point inside the hull of the old
@@ -77,10 +77,10 @@ static void __attribute__((noinline)) prepare(const gait_fx_t *g, const model_fx
         int32_t w[3][GAIT_MAX_DEGREE + 1];
         for (int32_t i = 0; i <= GAIT_MAX_DEGREE; i++) {
             w[0][i] = psat(rs(a[i], 16u), &bad);
-            /* -M d1 s': (Q.45) -> Q5.26, x s' (Q5.26) = Q.52 -> Q5.26 */
+            /* -M d1 s': (Q18.45) -> Q5.26, x s' (Q5.26) = Q11.52 -> Q5.26 */
             const int32_t d1m = psat(rs(d1[i], 19u), &bad);
             w[1][i] = psat(-mr(d1m, g->ds_dtheta1_per_rad, 26u), &bad);
-            /* -M (M-1) d2 s'^2: (Q.45) -> Q8.23, x s'^2 (Q5.26) = Q.49 -> Q9.22 */
+            /* -M (M-1) d2 s'^2: (Q18.45) -> Q8.23, x s'^2 (Q5.26) = Q14.49 -> Q9.22 */
             const int32_t d2m = psat(rs(d2[i], 22u), &bad);
             w[2][i] = psat(-mr(d2m, sp2, 27u), &bad);
         }

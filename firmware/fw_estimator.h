@@ -102,7 +102,7 @@ static inline int32_t fw_est_sub_sat(int32_t a, int32_t b)
 
 /*
  * s = ctl_phase(gait, theta1) (ctl_bezier.c), the same value without its two calls:
- * prod = (theta1 - theta1_plus) ds/dtheta1 (Q.55, < 2^63 - 2^32 for any int32 inputs),
+ * prod = (theta1 - theta1_plus) ds/dtheta1 (Q8.55, < 2^63 - 2^32 for any int32 inputs),
  * s = 0 for prod <= 0, else (prod + 2^24) >> 25 clamped at 1 (for prod > 0 the half-up
  * rounding equals ctl_round_shift64's ties-away one). From sum = prod + 2^24 (one SMLAL;
  * no overflow by the bound above) that is: sum in [0, 2^55) (its high word, unsigned,

@@ -9,7 +9,10 @@
  * Notation. Every value is a signed 32-bit integer x read as x * 2^-f ("Qi.f"):
  * i integer bits, f fraction bits, i + f = 31, plus the sign bit. So q2_29_t spans
  * [-4, 4 - 2^-29] with an LSB of 2^-29 = 1.86e-9. (The notation of docs/model.md "Fixed-point ranges";
- * libfixmath's Q16.16 counts the sign among the integer bits, ours does not.)
+ * libfixmath's Q16.16 counts the sign among the integer bits, ours does not.) The same
+ * notation names every intermediate in the comments: a signed 64-bit value with f fraction
+ * bits is Qi.f with i + f = 63 (a Q1.30 x Q1.30 product is Q3.60), an unsigned one has no
+ * sign bit (i + f = 32 or 64: Q0.32, Q0.64).
  *
  * Rules for every function in this header (each one restates what it adds):
  *  - intermediates are 64-bit; nothing here can overflow an int64;

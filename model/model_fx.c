@@ -15,8 +15,8 @@
  *           once to Q7.24 (LSB 6e-8); det <= 0 -> ESINGULAR; >= 128 saturates (ESAT).
  *  C dq     eq (4) cheap form: w = k dq (k = d12c s12 or d13c s13 in Q6.25; w in
  *           Q8.23, |w| < 256 always since |k| <= 5 and |dq| < 32 for the defaults,
- *           saturating otherwise), then w dq: Q.49, rounded to Q.46.
- *  G        eq (5): g_c sin in Q.52, rounded to Q.46.
+ *           saturating otherwise), then w dq: Q14.49, rounded to Q17.46.
+ *  G        eq (5): g_c sin in Q11.52, rounded to Q17.46.
  *  b        B u - C dq - G (eq 6) in int64 with 46 fraction bits (exact sums; every
  *           term < 2^59, so no int64 overflow for any input). The solve takes b as
  *           int32 with fb fraction bits, fb the largest in [21, 30] that holds every
@@ -99,7 +99,7 @@ static model_fx_err_t inertia_from(const model_fx_params_t *p, q1_30_t c12, q1_3
     out->d13 = fx_mul(p->d13c, c13, 30u);
     const int32_t c12sq = (int32_t)rsh((int64_t)c12 * (int64_t)c12, 30u); /* Q1.30, <= 2^30 */
     const int32_t c13sq = (int32_t)rsh((int64_t)c13 * (int64_t)c13, 30u);
-    /* Q.54: each term < 2^61, the sum < 3 2^61 */
+    /* Q9.54: each term < 2^61, the sum < 3 2^61 */
     const int64_t det54 = (int64_t)p->p0 * (INT64_C(1) << 30) - (int64_t)p->p12 * (int64_t)c12sq
                           - (int64_t)p->p13 * (int64_t)c13sq;
     out->det = sat(rsh(det54, 30u), &s);
@@ -116,11 +116,11 @@ model_fx_err_t model_fx_inertia(const model_fx_params_t *p, const q2_29_t q_rad[
     return inertia_from(p, c12, c13, out);
 }
 
-/* k dq dq for the cheap C dq, Q.46; k Q6.25 (|k| <= the param), dq Q5.26. */
+/* k dq dq for the cheap C dq, Q17.46; k Q6.25 (|k| <= the param), dq Q5.26. */
 static int64_t kdqdq(q6_25_t k, q5_26_t dq, int *s)
 {
-    const int32_t w_q23 = sat(rsh((int64_t)k * (int64_t)dq, 28u), s); /* Q6.25 x Q5.26 = Q.51 -> Q8.23 */
-    return rsh((int64_t)w_q23 * (int64_t)dq, 3u);                      /* Q.49 -> Q.46 */
+    const int32_t w_q23 = sat(rsh((int64_t)k * (int64_t)dq, 28u), s); /* Q6.25 x Q5.26 = Q12.51 -> Q8.23 */
+    return rsh((int64_t)w_q23 * (int64_t)dq, 3u);                      /* Q14.49 -> Q17.46 */
 }
 
 /* C dq + G, eqs (4)-(5), int64 with 46 fraction bits; every term < 2^59. */
@@ -132,7 +132,7 @@ static void bias46(const model_fx_params_t *p, const trig_t *t, const q5_26_t dq
     const int64_t k12_11 = kdqdq(k12, dq[0], s);
     const int64_t k13_11 = kdqdq(k13, dq[0], s);
     const int64_t c1 = -kdqdq(k12, dq[1], s) + kdqdq(k13, dq[2], s);
-    /* eq (5): G = (-g1c s1, g2c s2, -g3c s3); Q9.22 x Q1.30 = Q.52 -> Q.46 */
+    /* eq (5): G = (-g1c s1, g2c s2, -g3c s3); Q9.22 x Q1.30 = Q11.52 -> Q17.46 */
     out[0] = c1 - rsh((int64_t)p->g1c * (int64_t)t->s1, 6u);
     out[1] = k12_11 + rsh((int64_t)p->g2c * (int64_t)t->s2, 6u);
     out[2] = -k13_11 - rsh((int64_t)p->g3c * (int64_t)t->s3, 6u);
@@ -224,7 +224,7 @@ model_fx_err_t model_fx_qddot(const model_fx_params_t *p, const q2_29_t q_rad[3]
     int s = (e == MODEL_FX_ESAT);
     int64_t bias[3];
     bias46(p, &t, dq_rad_s, bias, &s);
-    /* eq (6): B u = (-u1, -u2, u1 + u2); Q9.22 -> Q.46 is exact (x 2^24) */
+    /* eq (6): B u = (-u1, -u2, u1 + u2); Q9.22 -> Q17.46 is exact (x 2^24) */
     const int64_t u1 = (int64_t)u_nm[0] * (INT64_C(1) << 24);
     const int64_t u2 = (int64_t)u_nm[1] * (INT64_C(1) << 24);
     const int64_t b46[3] = {-u1 - bias[0], -u2 - bias[1], u1 + u2 - bias[2]};

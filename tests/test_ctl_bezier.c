@@ -215,12 +215,12 @@ static void test_phase_is_zero_one_at_the_ends_and_clamped(void **state)
  * Lf^2 h does not depend on dtheta1; at dtheta1 = 1 the product with dtheta1^2 = 2^23 is
  * exact).
  * Bounds. Basis: each B_i = C(6, i) x (a product of two factors rounded once), the
- * factors s^2, t^2 (0.5 LSB of Q1.30), s^4, t^4 (1.5), u = s t (Q.32: 0.125), u^2 (Q.34:
+ * factors s^2, t^2 (0.5 LSB of Q1.30), s^4, t^4 (1.5), u = s t (Q0.32: 0.125), u^2 (LSB 2^-34:
  * 0.094): |err B_i| <= 2.5, 6.0, 9.4, -, 9.4, 6.0, 2.5 LSB for i != 3, sum E = 35.8 LSB of
  * Q1.30 (B_3 is not computed). A sum c + sum_{i != 3} w_i B_i then errs by <= max_i |w_i| E
  * 2^-30 (|w_i| = distance to the middle weight c) + the weights' own rounding (0.5 LSB of
  * their format; w1 and w2 are scaled by s' from a value rounded to 0.5 LSB: + 0.5 s', + 0.5 s'^2 LSB) + 0.5 LSB final
- * rounding (the degree elevation in Q.45 adds < 2^-40 rad). The spreads below keep b'
+ * rounding (the degree elevation in Q18.45 adds < 2^-40 rad). The spreads below keep b'
  * inside Q5.26 and b'' s'^2 inside Q9.22.
  */
 static void test_fast_law_bezier_matches_bernstein_reference(void **state)

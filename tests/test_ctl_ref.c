@@ -166,7 +166,7 @@ static void bound(const gait_fx_t *g, const ctl_prep_t *p, const model_fx_params
         er->dy[kk] = fabs(x.dth1) * er->h[kk] + 0.5 * LSB(26);
         /* the curvature term -b'' (s' dtheta1)^2 */
         const double ec_f = R[2] * E6 + (1.0 + 0.5 * x.s_p * x.s_p) * LSB(22);
-        /* dtheta1^2 rounded to Q.27 (|dtheta1| < 4) or Q8.23 (beyond): 0.5 LSB23 covers both */
+        /* dtheta1^2 rounded to Q4.27 (|dtheta1| < 4) or Q8.23 (beyond): 0.5 LSB23 covers both */
         const double curv_f = ec_f * w[0] + fabs(x.c[kk]) * 0.5 * LSB(23);
         const double ed2b_r = M * (M - 1) * 0.5 * (M - 1) * LSB(26) + 0.5 * LSB(23);
         const double curv_r = ed2b_r * x.sdot * x.sdot + fabs(x.d2b[kk]) * (fabs(x.sdot) * LSB(26) + 0.5 * LSB(23));
@@ -183,7 +183,7 @@ static void bound(const gait_fx_t *g, const ctl_prep_t *p, const model_fx_params
         const double a12 = fabs(k12), a13 = fabs(k13);
         for (int i = 0; i < 3; i++) {
             ebf[i] = 0.5 * LSB(20);
-            ebr[i] = 0.5 * LSB(22) + 3.0 * LSB(47); /* + the Q.46 terms */
+            ebr[i] = 0.5 * LSB(22) + 3.0 * LSB(47); /* + the Q17.46 terms */
         }
         if (hzd) {
             const double wr = 0.5 * LSB(20); /* dq^2 in Q11.20 */

@@ -32,8 +32,8 @@ static int32_t w_of(const ctl_out_t *o, int k)
     return w > INT32_MAX ? INT32_MAX : w < INT32_MIN ? INT32_MIN : (int32_t)w;
 }
 
-/* does the law take its wide-numerator path here? Its Cramer numerators (Q.47) rounded to
- * Q.25 do not both fit int32 (ctl_fast.c) */
+/* does the law take its wide-numerator path here? Its Cramer numerators (Q16.47) rounded to
+ * Q6.25 do not both fit int32 (ctl_fast.c) */
 static bool takes_wide(const ctl_out_t *o)
 {
     const int32_t w0 = w_of(o, 0), w1 = w_of(o, 1);
