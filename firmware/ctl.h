@@ -113,15 +113,17 @@ int32_t ctl_div_round_sat(int64_t num, int64_t den);
 typedef struct {
     /* all three the weights of the degree-6 basis B_{i,6} (M = 6 after elevation), each
      * set stored minus its offset c = its middle weight w_3 (sum_i B_i = 1, so the sum is c +
-     * sum_{i != 3} (w_i - c) B_i: B_3's term is gone, and the basis rounding errors scale only
+     * sum_{i != 3} (w_i - c) B_i: B_3's term is zero, and the basis rounding errors scale only
      * with |w_i - c|) and doubled (with the doubled basis the dot kernel's sums are high
      * words, ctl_fast.c); weights i = 0, 1, 2, 4, 5, 6 in that order (w_3 - c = 0 is not
      * stored). The weights come first and off_hw right after them: the Thumb-2 dot-product
      * kernel (ctl_dots6, ctl_fast.c) addresses them from the struct's start (layout asserted
      * there). */
+    /* (the names give the unit of the sum each set gives: b in rad, h = -b' s' in rad/s,
+     * -b'' s'^2 in rad/s^2; the stored values are doubled, the type gives the format) */
     q2_29_t w0_rad[GAIT_NOUT][GAIT_MAX_DEGREE];       /* 2 (alpha_i - c) */
-    q5_26_t w1_rad[GAIT_NOUT][GAIT_MAX_DEGREE];       /* 2 (-M (alpha_{i+1} - alpha_i) s' - c), elevated 5 -> 6 */
-    q9_22_t w2_rad[GAIT_NOUT][GAIT_MAX_DEGREE];       /* 2 (-M (M-1) (2nd difference) s'^2 - c), elevated 4 -> 6 */
+    q5_26_t w1_rad_s[GAIT_NOUT][GAIT_MAX_DEGREE];     /* 2 (-M (alpha_{i+1} - alpha_i) s' - c), elevated 5 -> 6 */
+    q9_22_t w2_rad_s2[GAIT_NOUT][GAIT_MAX_DEGREE];    /* 2 (-M (M-1) (2nd difference) s'^2 - c), elevated 4 -> 6 */
     int64_t off_hw[GAIT_NOUT][3];                     /* c 2^32 + 2^31 of w0, w1, w2 (|c| < 2^31 - 2^10) */
     int32_t degree;                                   /* M; 0 when the gait is invalid */
     q2_29_t theta1_plus_rad;
@@ -131,11 +133,11 @@ typedef struct {
     /* model and gain constants in the form a tick uses them (negated, scaled, with the
      * rounding half folded in), so that each is one load into a multiply-accumulate: */
     q9_22_t ng1c, ng3c;                               /* -g1c, -g3c */
-    int32_t ef_q25, nef_q25;                          /* ef, -ef in Q.25 (rounded) */
+    int32_t ef_q25, nef_q25;                          /* ef, -ef in Q6.25 (rounded) */
     q4_27_t ncf13;                                    /* -cf13 */
     q7_24_t np12, np13;                               /* -p12, -p13 */
-    int32_t p0_q20;                                   /* p0 in Q.20 (det D's format, rounded) */
-    int64_t a00_q56, a11_q56;                         /* inv_d33, -inv_d22 in Q.56 plus the high word's rounding half 2^31 */
+    int32_t p0_q20;                                   /* p0 in Q11.20 (det D's format, rounded) */
+    int64_t a00_q56, a11_q56;                         /* inv_d33, -inv_d22 in Q7.56 plus the high word's rounding half 2^31 */
     q16_15_t nkp, nkd8;                               /* -Kp, -8 Kd (raw: Kd < 8192 /s, else bad) */
     q4_27_t ninv_d33, ninv_d22;                       /* -1/D33, -1/D22 */
     /* the law: C dq (eq 4) = (-k12 dq2^2 + k13 dq3^2, k12 dq1^2, -k13 dq1^2) with k12 = cdq12

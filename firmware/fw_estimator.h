@@ -102,7 +102,7 @@ static inline int32_t fw_est_sub_sat(int32_t a, int32_t b)
 
 /*
  * s = ctl_phase(gait, theta1) (ctl_bezier.c), the same value without its two calls:
- * prod = (theta1 - theta1_plus) ds/dtheta1 (Q.55, < 2^63 - 2^32 for any int32 inputs),
+ * prod = (theta1 - theta1_plus) ds/dtheta1 (Q8.55, < 2^63 - 2^32 for any int32 inputs),
  * s = 0 for prod <= 0, else (prod + 2^24) >> 25 clamped at 1 (for prod > 0 the half-up
  * rounding equals ctl_round_shift64's ties-away one). From sum = prod + 2^24 (one SMLAL;
  * no overflow by the bound above) that is: sum in [0, 2^55) (its high word, unsigned,
@@ -154,7 +154,7 @@ static inline void fw_est_read_channel(const hal_channel_t *c, q2_29_t *angle_ra
 }
 
 /* debounce_ticks and swap_phase_min by pointer: read where the swap rule needs them (fw_step
- * passes its configuration's; as values they were loaded before the relabel and kept in
+ * passes its configuration's; as values they would be loaded before the relabel and held in
  * registers or spilled across it) */
 /* theta1_min: NULL, or the least theta1 whose phase is >= *swap_phase_min
  * (fw_est_swap_theta1_min; the phase is non-decreasing in theta1, so s >= swap_phase_min
