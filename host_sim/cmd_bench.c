@@ -137,7 +137,7 @@ static int cmp_double(const void *a, const void *b)
 /* Median ns per call of one row over `runs` runs (one untimed warm-up run first). */
 static double time_row(const bench_row_t *row, int runs, long calls)
 {
-    double t[MAX_RUNS];
+    double t[MAX_RUNS] = {0};
     row->run(calls / 10 + 1);
     for (int r = 0; r < runs; r++) {
         const double t0 = now_ns();

@@ -60,8 +60,8 @@ static void make_states(const gait_fx_t *g, double q[NSTATES][3], double dq[NSTA
         q1_30_t s_fx = (q1_30_t)lround(s * 1073741824.0);
         ctl_bezier_eval(g->alpha_rad[0], g->degree, s_fx, &b0);
         ctl_bezier_eval(g->alpha_rad[1], g->degree, s_fx, &b1);
-        double qq[3] = {tp + s / sp, b1.b_rad * P29, b0.b_rad * P29};
-        double dd[3] = {1.5, b1.db_ds_rad * P26 * sp * 1.5, b0.db_ds_rad * P26 * sp * 1.5};
+        const double qq[3] = {tp + s / sp, b1.b_rad * P29, b0.b_rad * P29};
+        const double dd[3] = {1.5, b1.db_ds_rad * P26 * sp * 1.5, b0.db_ds_rad * P26 * sp * 1.5};
         for (int i = 0; i < 3; i++) {
             qf[n][i] = (q2_29_t)lround(qq[i] / P29);
             dqf[n][i] = (q5_26_t)lround(dd[i] / P26);
@@ -129,7 +129,7 @@ int main(int argc, char **argv)
     ref_ctl_cfg_default(&rc);
 
     static const ctl_gains_t gains = {FX_Q16_15(100.0), FX_Q16_15(20.0)};
-    double t_fw[MAX_RUNS], t_law[MAX_RUNS], t_ctl[MAX_RUNS], t_ref[MAX_RUNS];
+    double t_fw[MAX_RUNS] = {0}, t_law[MAX_RUNS] = {0}, t_ctl[MAX_RUNS] = {0}, t_ref[MAX_RUNS] = {0};
     ctl_prep_t prep;
     ctl_prepare_hzd(g, &MODEL_FX_PARAMS_DEFAULT, &gains, &prep);
     q1_30_t sf[NSTATES];

@@ -480,7 +480,7 @@ static int run_can(world_t *w, const opts_t *o)
         struct pollfd pfd = {.fd = b.fd, .events = POLLIN};
         int pr = poll(&pfd, 1, timeout_ms);
         if (pr < 0 && errno != EINTR) { fprintf(stderr, "biped-drives: %s: poll: %s\n", o->ifname, strerror(errno)); break; }
-        uint64_t t_us = o->lockstep ? (uint64_t)w->tick * CAN_CFG_TICK_US : (uint64_t)w->tick * CAN_CFG_TICK_US;
+        uint64_t t_us = (uint64_t)w->tick * CAN_CFG_TICK_US;
         if (pr > 0 && bus_drain(&b, w, o, t_us) < 0) break;
         int step = o->lockstep ? (b.got[0] && b.got[1]) : mono_us() - t0 >= due;
         if (!step) continue;

@@ -89,8 +89,8 @@ static int set_param(model_params_t *p, const char *item)
         {"MT", offsetof(model_params_t, mt_kg)},  {"g", offsetof(model_params_t, g_m_s2)},
     };
     const char *eq = strchr(item, '=');
-    char qi[80];
     if (eq == NULL) {
+        char qi[80];
         fprintf(stderr, "biped-model: --params: \"%s\" is not NAME=VALUE\n", lineio_quote(qi, sizeof qi, item));
         return -1;
     }

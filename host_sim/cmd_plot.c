@@ -150,6 +150,7 @@ static int write_index(const plot_run_t *r, const plot_opts_t *o, char *err, siz
 static int make_dir(const char *dir, char *err, size_t err_len)
 {
     struct stat st;
+    /* NOLINTNEXTLINE(clang-analyzer-core.NonNullParamChecker): parse() refuses a run without -o DIR */
     if (stat(dir, &st) == 0) {
         if (S_ISDIR(st.st_mode)) return 0;
         snprintf(err, err_len, "%s: exists and is not a directory", dir);

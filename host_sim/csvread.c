@@ -40,6 +40,7 @@ static int read_line(csvr_t *r, char *buf)
         return -1;
     }
     if (n > 0 && buf[n - 1] == '\r') buf[--n] = '\0';
+    /* NOLINTNEXTLINE(bugprone-not-null-terminated-result): looks for a NUL inside the line's n bytes */
     if (memchr(buf, '\0', n) != NULL || strlen(buf) != n) {
         csvr_fail(r, "NUL byte in the line");
         return -1;

@@ -131,7 +131,7 @@ static void refit(const double *a5, int M, double *a)
 int gait_opt_start(const gait_opt_cfg_t *cfg, gait_t *g)
 {
     gait_t book;
-    double x[NX_MAX];
+    double x[NX_MAX] = {0};
     if (cfg->degree < 4 || cfg->degree > GAIT_D_MAX_DEGREE) return -1;
     gait_book(&book);
     *g = book;
@@ -159,16 +159,15 @@ static void evaluate(ctx_t *k, const double *x)
     k->evals++;
     gait_t g;
     gait_zd_t z;
-    double viol;
     if (x_to_gait(k->cfg->degree, &k->cfg->p, x, &g) != 0 || gait_zd_analyse(&g, &k->cfg->p, k->cfg->n_intervals, &z) != 0) {
         for (int i = 0; i < GAIT_OPT_NCON; i++) k->c[i] = 100.0;
         k->obj = 1e3;
         return;
     }
-    viol = gait_opt_constraints(k->cfg, &z, k->c);
+    (void)gait_opt_constraints(k->cfg, &z, k->c); /* fills k->c; the worst is taken below, with the margin */
     /* search with a small margin so that the fine-grid re-analysis still meets every limit */
     /* (not on "foot never below ground": it is exactly 0 at the touches by construction) */
-    viol = -(double)INFINITY;
+    double viol = -(double)INFINITY;
     for (int i = 0; i < GAIT_OPT_NCON; i++) {
         if (i != 4) k->c[i] += GAIT_OPT_MARGIN;
         viol = fmax(viol, k->c[i]);

@@ -85,7 +85,7 @@ int gait_stab_map(const gait_stab_cfg_t *cfg, const double x[N], double xnext[N]
 }
 
 /* Solve A d = b (N x N) by Gaussian elimination with partial pivoting; -1 if singular. */
-static int solve(double A[N][N], double b[N], double d[N])
+static int solve(double A[N][N], const double b[N], double d[N])
 {
     double M[N][N + 1];
     for (int i = 0; i < N; i++) {

@@ -77,7 +77,7 @@ static void put_vec(FILE *f, const pil_fw_vec_t *v)
 /* the run's state shared by the per-tick steps */
 typedef struct {
     fw_t live, shadow;
-    uint32_t walk_ticks, swaps_seen;
+    uint32_t walk_ticks;
     int commanded;
 } run_t;
 

@@ -314,11 +314,11 @@ static void unpack(plant_t *p, const double y[NY])
  * impact happened (the plant is then at the post-impact state and time), false to accept y1. */
 static bool events(plant_t *p, const double u[2], const double y0[NY], double h, const double y1[NY])
 {
-    double t0 = p->s.t_s, tau_th = -1.0, yth[NY], yg[NY];
+    double t0 = p->s.t_s, tau_th = -1.0, yth[NY] = {0}; /* written by locate when tau_th >= 0 */
     if (p->cfg.rule == PLANT_RULE_THETA && ev_g(p, EV_THETA, y0) > 0.0 && ev_g(p, EV_THETA, y1) <= 0.0)
         tau_th = locate(p, EV_THETA, u, y0, h, yth);
     if (foot_z(p, y0) > 0.0 && foot_z(p, y1) <= 0.0) {
-        double tau_g = locate(p, EV_GROUND, u, y0, h, yg);
+        double yg[NY], tau_g = locate(p, EV_GROUND, u, y0, h, yg);
         if (tau_th < 0.0 || tau_g < tau_th) {
             double x = foot_x(p, yg), gx = p->cfg.graze_x_m;
             if (p->cfg.rule == PLANT_RULE_CONTACT && x > gx) {

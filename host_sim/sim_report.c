@@ -174,7 +174,7 @@ void sim_report_orbit(const sim_report_t *r)
     }
     fprintf(r->out, "orbit: last %u steps: mean dth1- %.6f rad/s, period %.6f s, speed %.6f m/s; "
             "last dth1- %.9f rad/s\n", m, sd / m, sp / m, sl / sp, r->prev_dth1_minus);
-    if (n >= 2 && n >= r->orbit_from_step)
+    if (n >= r->orbit_from_step)
         fprintf(r->out, "orbit: max step-to-step |change of dth1-| over steps %u..%u: %.3e rad/s\n",
                 (unsigned)(r->orbit_from_step > 2 ? r->orbit_from_step : 2), (unsigned)n, r->orbit_max_change);
 }

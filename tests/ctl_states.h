@@ -81,7 +81,8 @@ static inline gait_fx_t singular_gait_scaled(double q[3], double lambda)
     test_singular_h(q, h);
     h[0] *= lambda;
     h[1] *= lambda;
-    double slope[2] = {-h[0] / sp, -h[1] / sp}, mid[2] = {q[2], q[1]};
+    double slope[2] = {-h[0] / sp, -h[1] / sp};
+    const double mid[2] = {q[2], q[1]};
     /* inside Q5.26, and the linear curves within 2 rad of their middle points (CTL_MID_SPAN:
      * the torso's spans 3.7 rad) */
     assert_true(fabs(slope[0]) < 3.9 && fabs(slope[1]) < 3.9);

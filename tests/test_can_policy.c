@@ -117,7 +117,7 @@ static void test_safe_after_20ms_latched_until_reenable(void **state)
     can_policy_t p = fresh_policy();
     tick(&p, 1000, 3);
     uint64_t t = 1000;
-    for (int k = 1; k <= 20; k++) tick(&p, t + 1000u * (unsigned)k, 1); /* B silent 20 ms: not yet */
+    for (int k = 1; k <= 20; k++) tick(&p, t + 1000u * (uint64_t)k, 1); /* B silent 20 ms: not yet */
     assert_int_equal(p.mode, CAN_POLICY_DEGRADED);
     tick(&p, t + 21000, 1); /* 21 ms > 20 ms */
     assert_int_equal(p.mode, CAN_POLICY_SAFE);
@@ -159,7 +159,7 @@ static void test_never_heard_drive_goes_safe_after_20ms(void **state)
 {
     (void)state;
     can_policy_t p = fresh_policy();
-    for (unsigned k = 1; k <= 20; k++) tick(&p, 1000u * k, 1);
+    for (unsigned k = 1; k <= 20; k++) tick(&p, 1000u * (uint64_t)k, 1);
     assert_true(p.mode != CAN_POLICY_SAFE);
     tick(&p, 21000, 1);
     assert_int_equal(p.mode, CAN_POLICY_SAFE);

@@ -68,6 +68,7 @@ static void compare_with_reference(ref_law_t law)
         for (int impl = 0; impl < 2; impl++) { /* the fast law, the readable law */
             ctl_out_t out;
             const ctl_err_t e = (law == REF_LAW_HZD)
+                                    /* cppcheck-suppress uninitvar ; out is written by the law the pointer selects */
                                     ? (impl == 0 ? ctl_hzd : ctl_hzd_ref)(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out)
                                     : (impl == 0 ? ctl_ctc : ctl_ctc_ref)(g, &MODEL_FX_PARAMS_DEFAULT, &GAINS, qf, dqf, &out);
             assert_int_equal(e, CTL_OK);

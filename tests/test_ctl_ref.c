@@ -289,6 +289,7 @@ static void compare(const gait_fx_t *g, const ctl_prep_t *prep, const model_fx_p
     const ctl_state_t xs = ctl_state(qf, dqf, ctl_phase(g, qf[0]));
     ctl_out_t f, r;
     const ctl_err_t ef = ctl_law_fast(prep, &xs, &t, &f);
+    /* cppcheck-suppress uninitvar ; r is written by the law the pointer selects */
     const ctl_err_t er = (hzd ? ctl_hzd_ref : ctl_ctc_ref)(g, m, &GAINS, qf, dqf, &r);
     assert_int_equal(ef, er);
     assert_int_equal(ef, want);

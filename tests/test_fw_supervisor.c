@@ -478,7 +478,8 @@ static gait_fx_t singular_gait(double q[3], double dq[3])
     gait_state(0.5, q, dq);
     double h[2];
     test_singular_h(q, h);
-    double sp = g.ds_dtheta1_per_rad * P26, mid[2] = {q[2], q[1]};
+    double sp = g.ds_dtheta1_per_rad * P26;
+    const double mid[2] = {q[2], q[1]};
     g.degree = 3;
     for (int k = 0; k < 2; k++) {
         double slope = -h[k] / sp;

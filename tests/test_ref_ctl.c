@@ -110,7 +110,7 @@ static void test_decoupling_gives_yddot_equal_v(void **state)
         c.law = law == 1 ? REF_LAW_CTC : REF_LAW_HZD;
         c.fb = law == 2 ? REF_FB_FINITE_TIME : REF_FB_PD;
         for (int n = 0; n < 40; n++) {
-            double q[3], dq[3], u[2], ddq[3], ydd[2], cdq[3], w[3];
+            double q[3], dq[3], u[2], ddq[3], ydd[2], w[3];
             ref_ctl_out_t o;
             random_state(&seed, &gt, q, dq);
             assert_int_equal(ref_ctl_step(&g, &c, q, dq, u, &o), 0);
@@ -132,6 +132,7 @@ static void test_decoupling_gives_yddot_equal_v(void **state)
             /* CTC leaves out C dq: yddot - v = -H D^-1 C dq exactly (H row k: dy_k/d(dq)) */
             double resid[2] = {0, 0};
             if (law == 1) {
+                double cdq[3];
                 model_Cdq(&MODEL_PARAMS_DEFAULT, q, dq, cdq);
                 model_solve_D(&MODEL_PARAMS_DEFAULT, q, cdq, w);
                 double sp, bt[3], bs[3];

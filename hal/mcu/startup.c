@@ -7,6 +7,7 @@
 #include "semihost.h"
 
 /* Linker symbols (linker/sections.ld). Only their addresses mean anything. */
+/* NOLINTNEXTLINE(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp): the names the linker script defines */
 extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[], _estack[];
 
 int main(void);

@@ -10,6 +10,7 @@
 #include "semihost.h"
 
 /* Linker symbols (linker/sections_rv32.ld). Only their addresses mean anything. */
+/* NOLINTNEXTLINE(bugprone-reserved-identifier,cert-dcl37-c,cert-dcl51-cpp): the names the linker script defines */
 extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[], _sstack[], _estack[];
 
 /* The free stack is filled with this at reset; the first word from the bottom that differs is
