@@ -64,9 +64,7 @@ static inline uint32_t fw_sup_check_time(fw_t *fw, uint64_t now_us)
     return f;
 }
 
-/* Torso pitch and hip height (q estimated). */
-uint32_t fw_sup_check_fall(const fw_config_t *cfg, const q2_29_t q_rad[3]);
-/* The same with cos(theta1) (Q1.30) already computed by the caller. Inline (every WALK
+/* Torso pitch and hip height (q estimated), with cos(theta1) (Q1.30) already computed by the caller. Inline (every WALK
  * tick): |theta3| > limit as one unsigned compare (fw_sup_in_sym_range: 0 < limit <= pi
  * < 2^31 in Q2.29; the same answer as fx_abs, which saturates INT32_MIN, against the
  * limit). */

@@ -6,7 +6,7 @@
 # Every file `make test` uses from outside the repository belongs to a package in PKGS, to their
 # dependency closure, or to build-essential, git and Debian's required set: tests/check_packages.sh.
 set -u
-PKGS="make gcc clang libclang-rt-14-dev libcmocka-dev libnlopt-dev
+PKGS="make gcc clang libclang-rt-14-dev libcmocka-dev libnlopt-dev cppcheck clang-tidy gcovr
 gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi
 gcc-riscv64-unknown-elf binutils-riscv64-unknown-elf
 qemu-system-arm qemu-system-x86 qemu-system-misc can-utils busybox-static cpio iproute2 kmod
