@@ -1,5 +1,5 @@
 # analysis.mk - static analysis and line coverage: `make lint` (cppcheck + clang-tidy), `make coverage` (gcovr)
-# tests/check_lint.sh and tests/check_coverage.sh run them in `make test`; docs/testing.md says what each holds.
+# tests/check_lint.sh and tests/check_coverage.sh run them in `make test`; docs/firmware.md ("Static analysis and coverage") says what each holds.
 
 # --- make lint -------------------------------------------------------------------------------
 # Every compiled source: the host ones with the host flags, the MCU ones with the flags of the
