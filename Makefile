@@ -8,18 +8,20 @@ PYTHON  ?= python3
 
 WARN := -std=c11 -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow \
         -Wdouble-promotion -Wundef -Wcast-align -Wswitch-enum -Werror
-INC  := -Imodel -Ifirmware -Ihal -Ihost_sim
+# every include names its file from the top (#include "hal/can/can_proto.h"): the layers
+# (docs/layers.md) read from the include lines, checked by tests/check_layers.sh
+INC  := -I.
 HOST_DEFS := -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
 
 # --- source sets -------------------------------------------------------------
-# core: the platform-neutral firmware and model (fixed point and double)
-CORE_SRCS    := $(sort $(wildcard model/*.c firmware/*.c))
-# host library: plant, reference controller, I/O helpers (not the command mains)
-HOSTLIB_SRCS := $(sort $(filter-out host_sim/cmd_%.c,$(wildcard host_sim/*.c)))
+# core: the platform-neutral firmware and model (fixed point and double), the CAN link logic
+CORE_SRCS    := $(sort $(wildcard model/*.c firmware/*.c hal/can/*.c))
+# host library: the simulated robot (host_sim/world), reference controller, I/O helpers (not the command mains)
+HOSTLIB_SRCS := $(sort $(filter-out host_sim/cmd_%.c,$(wildcard host_sim/*.c)) $(wildcard host_sim/world/*.c))
 # the lockstep simulator backend of hal.h
 HALSIM_SRCS  := $(sort $(wildcard hal/sim/*.c))
 HALNULL_SRCS := $(sort $(wildcard hal/null/*.c))
-# every host_sim/cmd_NAME.c is the command build/host/biped-NAME
+# every host_sim/cmd_NAME.c is the command build/host/biped-NAME (biped-fwcan: on hal/socketcan, hal/socketcan.mk)
 CMD_SRCS     := $(sort $(wildcard host_sim/cmd_*.c))
 CMD_NAMES    := $(patsubst host_sim/cmd_%.c,%,$(CMD_SRCS))
 # every tests/test_NAME.c is its own cmocka executable
@@ -27,7 +29,7 @@ TEST_SRCS    := $(sort $(wildcard tests/test_*.c))
 TEST_NAMES   := $(patsubst tests/%.c,%,$(TEST_SRCS))
 # the fixed-point paths: these must compile with no floating point at all
 NOFLOAT_SRCS := $(sort $(filter-out model/model_fx_conv.c,$(wildcard model/fx*.c model/model_fx*.c)) \
-                       $(wildcard firmware/*.c) $(HALNULL_SRCS))
+                       $(wildcard firmware/*.c hal/can/*.c) $(HALNULL_SRCS))
 
 LDLIBS_HOST := -lnlopt -lm
 LDLIBS_TEST := -lcmocka -lnlopt -lm
@@ -117,8 +119,8 @@ TEST_DEPS  :=
 BENCH_DEPS :=
 include $(sort $(wildcard firmware/*.mk hal/*.mk model/*.mk host_sim/*.mk tests/*.mk linker/*.mk))
 
-# every command the README lists: the cmd_*.c programs and the SocketCAN firmware (hal/socketcan.mk)
-all: $(HOST_CMDS) $(BUILD)/host/biped-fwcan
+# every command the README lists: the cmd_*.c programs (biped-fwcan: hal/socketcan.mk)
+all: $(HOST_CMDS)
 
 help:
 	@echo "make            build the host tools into $(BUILD)/host/ (biped-sim, biped-model, ...)"

@@ -6,9 +6,9 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "../model/fx.h"
-#include "../model/model_fx.h"
-#include "gait.h"
+#include "model/fx.h"
+#include "model/model_fx.h"
+#include "firmware/gait.h"
 
 /*
  * docs/controller.md is the math. Two fixed-point implementations: the readable law

@@ -1,6 +1,6 @@
 /* ctl_bezier.c - Bezier virtual constraints: value, first and second derivative in s, fixed point */
 /* SPDX-License-Identifier: MIT */
-#include "ctl.h"
+#include "firmware/ctl.h"
 
 /*
  * With b(s) = sum_{i=0..M} alpha_i B_{i,M}(s):

@@ -1,6 +1,6 @@
 /* ctl_fast.c - the fast law fw_step runs: HZD / CTC fused into one pass (shared trig, cofactors, reciprocals, Bezier basis), held to the readable law of ctl_hzd.c */
 /* SPDX-License-Identifier: MIT */
-#include "ctl.h"
+#include "firmware/ctl.h"
 
 #include <stddef.h>
 
@@ -41,8 +41,8 @@
  * evaluation as CTL_ENUMERIC (u = 0, every output 0); the commands saturate quietly.
  */
 
-#include "ctl_fast_ops.h"
-#include "fx_mulh.h"
+#include "firmware/ctl_fast_ops.h"
+#include "model/fx_mulh.h"
 
 /* sin and cos of theta1 - theta2 and theta1 - theta3 by the difference identities
  * sin(a - b) = sa cb - ca sb, cos(a - b) = ca cb + sa sb, in Q2.28: each product rounded at

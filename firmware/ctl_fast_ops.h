@@ -5,7 +5,7 @@
 
 #include <stdint.h>
 
-#include "fx_mulh.h"
+#include "model/fx_mulh.h"
 
 #if (-1 >> 1) != -1
 #error "the fast law needs an arithmetic right shift of negative integers"

@@ -1,6 +1,6 @@
 /* ctl_hzd.c - the readable fixed-point law, the specification the fast law (ctl_fast.c) is tested against: HZD and CTC step by step through model_fx and ctl_bezier_eval */
 /* SPDX-License-Identifier: MIT */
-#include "ctl.h"
+#include "firmware/ctl.h"
 
 /*
  * docs/controller.md, with the model of model/model.h: D q'' + C q' + G = B u (eq 1),

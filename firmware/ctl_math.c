@@ -1,6 +1,6 @@
 /* ctl_math.c - 64-bit rounding shift and rounding division used by the control law */
 /* SPDX-License-Identifier: MIT */
-#include "ctl.h"
+#include "firmware/ctl.h"
 
 /* round(x / 2^n), ties away from zero. Works on magnitudes, so no right shift of a
  * negative number. |x| <= INT64_MAX assumed for x = INT64_MIN (then saturates). */

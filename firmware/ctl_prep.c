@@ -1,7 +1,7 @@
 /* ctl_prep.c - the fast law's preparation (ctl_prepare_hzd / ctl_prepare_ctc): the gait elevated to degree 6, differenced and scaled, model and gain constants in the form a tick uses them, the law's Coriolis coefficients */
 /* SPDX-License-Identifier: MIT */
-#include "ctl.h"
-#include "ctl_fast_ops.h"
+#include "firmware/ctl.h"
+#include "firmware/ctl_fast_ops.h"
 
 /* Prep time only (fw_init, fw_set_model_params): the MCU builds compile this file for size
  * (linker/mcu.mk); ctl_fast.c (docs/controller.md) uses what it leaves in ctl_prep_t. */

@@ -1,10 +1,10 @@
 /* fw.c - the firmware core: the pure control step and its state machine, commands, telemetry (set-up: fw_init.c) */
 /* SPDX-License-Identifier: MIT */
-#include "fw.h"
+#include "firmware/fw.h"
 
 #include <stddef.h>
 
-#include "fw_supervisor.h"
+#include "firmware/fw_supervisor.h"
 
 /* The fault's time: this tick's now_us, which fw_sup_check_time stored as last_now_us (read
  * back here, so that fw_step need not keep now_us in registers across the walk step). */

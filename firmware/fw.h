@@ -6,13 +6,13 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "../hal/hal.h"
-#include "../model/fx.h"
-#include "../model/model_fx.h"
-#include "ctl.h"
-#include "fw_estimator.h"
-#include "fw_fault.h"
-#include "gait.h"
+#include "hal/hal.h"
+#include "model/fx.h"
+#include "model/model_fx.h"
+#include "firmware/ctl.h"
+#include "firmware/fw_estimator.h"
+#include "firmware/fw_fault.h"
+#include "firmware/gait.h"
 
 /*
  * Everything is fixed point (no floating point anywhere in firmware/) and statically

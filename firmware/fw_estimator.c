@@ -1,8 +1,8 @@
 /* fw_estimator.c - joint state from hip encoders and IMU, stance leg bookkeeping and stance swap */
 /* SPDX-License-Identifier: MIT */
-#include "fw_estimator.h"
+#include "firmware/fw_estimator.h"
 
-#include "ctl.h"
+#include "firmware/ctl.h"
 
 void fw_est_init(fw_est_t *est, int32_t stance_leg)
 {

@@ -7,10 +7,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "../hal/hal.h"
-#include "../model/fx.h"
-#include "ctl.h"
-#include "gait.h"
+#include "hal/hal.h"
+#include "model/fx.h"
+#include "firmware/ctl.h"
+#include "firmware/gait.h"
 
 typedef struct {
     /* stance_leg .. swaps in the order of fw_telemetry_t's stance_leg .. stance_swaps

@@ -1,6 +1,6 @@
 /* fw_init.c - the firmware's set-up: default and validated configuration, the gait's check, fw_init, new model parameters */
 /* SPDX-License-Identifier: MIT */
-#include "fw.h"
+#include "firmware/fw.h"
 
 #include <stddef.h>
 

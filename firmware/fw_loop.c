@@ -1,6 +1,6 @@
 /* fw_loop.c - the HAL-facing side of the firmware: one timed tick and the loop around it */
 /* SPDX-License-Identifier: MIT */
-#include "fw.h"
+#include "firmware/fw.h"
 
 fw_err_t fw_tick(fw_t *fw)
 {

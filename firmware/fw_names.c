@@ -1,6 +1,6 @@
 /* fw_names.c - text for the firmware's states, fault codes and error codes */
 /* SPDX-License-Identifier: MIT */
-#include "fw.h"
+#include "firmware/fw.h"
 
 const char *fw_state_name(fw_state_t s)
 {

@@ -1,6 +1,6 @@
 /* fw_supervisor.c - the supervisor's out-of-line check: the fall check with its own trig (the per-tick checks are inline in fw_supervisor.h) */
 /* SPDX-License-Identifier: MIT */
-#include "fw_supervisor.h"
+#include "firmware/fw_supervisor.h"
 
 #include <stddef.h>
 

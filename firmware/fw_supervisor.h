@@ -6,7 +6,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "fw.h"
+#include "firmware/fw.h"
 
 /* The two checks fw_step runs every tick, inline (the calls were a tenth of their cost). */
 

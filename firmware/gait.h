@@ -5,7 +5,7 @@
 
 #include <stdint.h>
 
-#include "../model/fx.h"
+#include "model/fx.h"
 
 /*
  * Virtual constraints (docs/controller.md): actuated outputs q_a = (theta3, theta2),

@@ -5,7 +5,7 @@
 #ifndef FIRMWARE_GAIT_BOOK_H
 #define FIRMWARE_GAIT_BOOK_H
 
-#include "gait.h"
+#include "firmware/gait.h"
 
 #define GAIT_BOOK_INIT { \
     .degree = 5, \

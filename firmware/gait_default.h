@@ -5,7 +5,7 @@
 #ifndef FIRMWARE_GAIT_DEFAULT_H
 #define FIRMWARE_GAIT_DEFAULT_H
 
-#include "gait.h"
+#include "firmware/gait.h"
 
 #define GAIT_DEFAULT_INIT { \
     .degree = 5, \

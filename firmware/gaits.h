@@ -3,7 +3,7 @@
 #ifndef GAITS_H
 #define GAITS_H
 
-#include "gait.h"
+#include "firmware/gait.h"
 
 /* The book gait (docs/model.md, reference gait 1, degree 5) and the default gait. */
 extern const gait_fx_t GAIT_BOOK, GAIT_DEFAULT;

@@ -6,7 +6,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "../model/fx.h"
+#include "model/fx.h"
 
 /*
  * Exactly one backend is linked into each program (hal/sim, hal/socketcan, hal/mcu,

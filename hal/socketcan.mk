@@ -1,7 +1,7 @@
 # socketcan.mk - the SocketCAN backend (libhalcan.a), the controller-side program biped-fwcan, its tests
 # The Makefile's generic rules compile every .c into $(BUILD)/<variant>/obj; this links them.
 
-HALCAN_SRCS := $(sort $(filter-out hal/socketcan/main_%.c,$(wildcard hal/socketcan/*.c)))
+HALCAN_SRCS := $(sort $(wildcard hal/socketcan/*.c))
 
 define HALCAN_VARIANT
 $(1)_HALCAN_OBJS := $$(patsubst %.c,$$($(1)_OBJ)/%.o,$(HALCAN_SRCS))
@@ -10,7 +10,7 @@ $(BUILD)/$(1)/libhalcan.a: $$($(1)_HALCAN_OBJS)
 	@rm -f $$@
 	ar rcs $$@ $$^
 # libhalcan twice: libcore's firmware calls hal_* (resolved by the second pass)
-$(BUILD)/$(1)/biped-fwcan: $$($(1)_OBJ)/hal/socketcan/main_fwcan.o $(BUILD)/$(1)/libhalcan.a $(BUILD)/$(1)/libhost.a $(BUILD)/$(1)/libcore.a
+$(BUILD)/$(1)/biped-fwcan: $$($(1)_OBJ)/host_sim/cmd_fwcan.o $(BUILD)/$(1)/libhalcan.a $(BUILD)/$(1)/libhost.a $(BUILD)/$(1)/libcore.a
 	$$(CC_$(1)) $$(LDFLAGS_$(1)) -o $$@ $$< $(BUILD)/$(1)/libhalcan.a $(BUILD)/$(1)/libhost.a $(BUILD)/$(1)/libcore.a $(BUILD)/$(1)/libhalcan.a $(LDLIBS_HOST)
 endef
 $(eval $(call HALCAN_VARIANT,host))

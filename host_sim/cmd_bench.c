@@ -8,10 +8,10 @@
 #include <string.h>
 #include <time.h>
 
-#include "model.h"
-#include "model_fx.h"
-#include "optval.h"
-#include "outcheck.h"
+#include "model/model.h"
+#include "model/model_fx.h"
+#include "host_sim/optval.h"
+#include "host_sim/outcheck.h"
 
 #define EXIT_BAD 2
 #define N_STATES 1024 /* pre-generated states, cycled through (fits in L1/L2) */

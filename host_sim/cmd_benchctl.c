@@ -8,12 +8,12 @@
 #include <string.h>
 #include <time.h>
 
-#include "ctl.h"
-#include "fw.h"
-#include "gaits.h"
-#include "optval.h"
-#include "outcheck.h"
-#include "ref_ctl.h"
+#include "firmware/ctl.h"
+#include "firmware/fw.h"
+#include "firmware/gaits.h"
+#include "host_sim/optval.h"
+#include "host_sim/outcheck.h"
+#include "host_sim/ref_ctl.h"
 
 #define NSTATES 64
 #define MAX_RUNS 101

@@ -16,20 +16,20 @@
 #include <linux/can.h>
 #include <linux/can/raw.h>
 
-#include "can_config.h"
-#include "can_mem.h"
-#include "fw.h"
-#include "gait_zd.h"
-#include "gaits.h"
-#include "lineio.h"
-#include "outcheck.h"
-#include "sim/hal_sim_wire.h"
-#include "sim_report.h"
+#include "hal/can/can_config.h"
+#include "host_sim/world/can_mem.h"
+#include "firmware/fw.h"
+#include "host_sim/gait_zd.h"
+#include "firmware/gaits.h"
+#include "host_sim/lineio.h"
+#include "host_sim/outcheck.h"
+#include "hal/sim/hal_sim_wire.h"
+#include "host_sim/sim_report.h"
 
 static const char USAGE[] =
     "usage: biped-drives [options]\n"
-    "  The robot's side of the CAN bus: the plant (host_sim/plant.h, the one biped-sim uses),\n"
-    "  the two hip drive stand-ins (host_sim/drive.h, IDs 0x001, 0x002, replies to 0x000) and\n"
+    "  The robot's side of the CAN bus: the plant (host_sim/world/plant.h, the one biped-sim uses),\n"
+    "  the two hip drive stand-ins (host_sim/world/drive.h, IDs 0x001, 0x002, replies to 0x000) and\n"
     "  the torso node (IMU pitch, rate and both foot switches, ID 0x080) (docs/can.md).\n"
     "  Prints biped-sim's per-step table (host_sim/sim_report.h) on stdout.\n"
     "  --if NAME            interface (default vcan0)\n"

@@ -5,13 +5,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gait_textbook.h"
-#include "gait_io.h"
-#include "gait_opt.h"
-#include "gait_zd.h"
-#include "lineio.h"
-#include "optval.h"
-#include "outcheck.h"
+#include "host_sim/gait_textbook.h"
+#include "host_sim/gait_io.h"
+#include "host_sim/gait_opt.h"
+#include "host_sim/gait_zd.h"
+#include "host_sim/lineio.h"
+#include "host_sim/optval.h"
+#include "host_sim/outcheck.h"
 
 static void usage(FILE *f)
 {

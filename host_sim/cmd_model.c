@@ -6,10 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "lineio.h"
-#include "model.h"
-#include "model_fx.h"
-#include "outcheck.h"
+#include "host_sim/lineio.h"
+#include "model/model.h"
+#include "model/model_fx.h"
+#include "host_sim/outcheck.h"
 
 #define EXIT_BAD 2
 

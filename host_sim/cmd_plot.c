@@ -7,12 +7,12 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "csvread.h"
-#include "lineio.h"
-#include "optval.h"
-#include "outcheck.h"
-#include "plot_run.h"
-#include "svg.h"
+#include "host_sim/csvread.h"
+#include "host_sim/lineio.h"
+#include "host_sim/optval.h"
+#include "host_sim/outcheck.h"
+#include "host_sim/plot_run.h"
+#include "host_sim/svg.h"
 
 static const char USAGE[] =
     "usage: biped-plot LOG.csv -o DIR [options]\n"

@@ -7,17 +7,17 @@
 #include <string.h>
 #include <time.h>
 
-#include "gait_zd.h"
-#include "optval.h"
-#include "outcheck.h"
-#include "sim_init.h"
-#include "sim_report.h"
-#include "sim_walk.h"
+#include "host_sim/gait_zd.h"
+#include "host_sim/optval.h"
+#include "host_sim/outcheck.h"
+#include "host_sim/sim_init.h"
+#include "host_sim/sim_report.h"
+#include "host_sim/sim_walk.h"
 
 static const char USAGE[] =
     "usage: biped-sim [options]\n"
     "The fixed-point firmware (firmware/fw.h, fw_tick at 1 kHz) walks the three-link biped in the\n"
-    "lockstep host simulator (hal/sim, host_sim/plant.h); one table row per step (docs/walking.md).\n"
+    "lockstep host simulator (hal/sim, host_sim/world/plant.h); one table row per step (docs/walking.md).\n"
     "Start-up: tick 0 runs INIT -> IDLE (healthy sensors, drives on), FW_CMD_WALK, then the WALK step.\n"
     "Initial state (--start): the gait's periodic orbit just after an impact (its zero-dynamics fixed\n"
     "point through the impact map; the book gait: its published pre-impact state), leg A in stance\n"

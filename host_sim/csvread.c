@@ -1,6 +1,6 @@
 /* csvread.c - read a comma-separated log with a header row, by column name, in bounded memory */
 /* SPDX-License-Identifier: MIT */
-#include "csvread.h"
+#include "host_sim/csvread.h"
 
 #include <errno.h>
 #include <math.h>
@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "infile.h"
-#include "lineio.h"
+#include "host_sim/infile.h"
+#include "host_sim/lineio.h"
 
 void csvr_fail(csvr_t *r, const char *fmt, ...)
 {

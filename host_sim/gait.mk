@@ -1,5 +1,5 @@
 # gait.mk - the reference controller also compiles freestanding for Cortex-M (float and double), no libc beyond math.h
-REFCTL_ARM_FLAGS := $(WARN) -O2 -ffreestanding -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+REFCTL_ARM_FLAGS := $(WARN) -I. -O2 -ffreestanding -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 $(BUILD)/refctl-arm/ok: host_sim/ref_ctl.c host_sim/ref_ctl.h
 	@mkdir -p $(@D)
 	arm-none-eabi-gcc $(REFCTL_ARM_FLAGS) -c $< -o $(@D)/ref_ctl_double.o

@@ -1,6 +1,6 @@
 /* gait_io.c - gait text files: parse (file:line errors), write, convert to gait_fx_t, generate firmware headers */
 /* SPDX-License-Identifier: MIT */
-#include "gait_io.h"
+#include "host_sim/gait_io.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -10,12 +10,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../firmware/ctl.h"
-#include "../firmware/fw.h"
-#include "../model/model_fx.h"
-#include "infile.h"
-#include "lineio.h"
-#include "outcheck.h"
+#include "firmware/ctl.h"
+#include "firmware/fw.h"
+#include "model/model_fx.h"
+#include "host_sim/infile.h"
+#include "host_sim/lineio.h"
+#include "host_sim/outcheck.h"
 
 #define LINE_MAX_CHARS 1024
 #define MAX_TOKENS 16

@@ -6,9 +6,9 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "gait.h"
-#include "ref_ctl.h"
-#include "../firmware/gait.h"
+#include "host_sim/gait.h"
+#include "host_sim/ref_ctl.h"
+#include "firmware/gait.h"
 
 /*
  * The file format (docs/gait.md): UTF-8/ASCII text, one `key value...` per line,

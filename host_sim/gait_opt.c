@@ -1,12 +1,12 @@
 /* gait_opt.c - design of a hybrid-invariant, periodic, stable Bezier gait by constrained optimisation (NLopt COBYLA) */
 /* SPDX-License-Identifier: MIT */
-#include "gait_opt.h"
+#include "host_sim/gait_opt.h"
 
 #include <math.h>
 #include <nlopt.h>
 #include <string.h>
 
-#include "gait_textbook.h"
+#include "host_sim/gait_textbook.h"
 
 #define NX_MAX (2 * GAIT_D_MAX_DEGREE - 3)
 #define GAIT_OPT_MARGIN 1e-3

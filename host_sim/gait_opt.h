@@ -5,9 +5,9 @@
 
 #include <stdio.h>
 
-#include "gait.h"
-#include "gait_zd.h"
-#include "model.h"
+#include "host_sim/gait.h"
+#include "host_sim/gait_zd.h"
+#include "model/model.h"
 
 /* Limits of the design (docs/gait.md lists them and why). */
 typedef struct {

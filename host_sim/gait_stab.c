@@ -1,6 +1,6 @@
 /* gait_stab.c - closed-loop Poincare map (plant + reference controller): fixed point by Newton, eigenvalues */
 /* SPDX-License-Identifier: MIT */
-#include "gait_stab.h"
+#include "host_sim/gait_stab.h"
 
 #include <complex.h>
 #include <math.h>

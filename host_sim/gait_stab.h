@@ -3,8 +3,8 @@
 #ifndef GAIT_STAB_H
 #define GAIT_STAB_H
 
-#include "plant.h"
-#include "ref_ctl.h"
+#include "host_sim/world/plant.h"
+#include "host_sim/ref_ctl.h"
 
 /*
  * The Poincare section is the impact surface; the map P takes the state just before an

@@ -1,6 +1,6 @@
 /* gait_textbook.c - the textbook example gait: polynomial outputs in theta1 rewritten exactly as Bezier polynomials */
 /* SPDX-License-Identifier: MIT */
-#include "gait_textbook.h"
+#include "host_sim/gait_textbook.h"
 
 #include <string.h>
 

@@ -3,7 +3,7 @@
 #ifndef GAIT_TEXTBOOK_H
 #define GAIT_TEXTBOOK_H
 
-#include "gait.h"
+#include "host_sim/gait.h"
 
 /* Published coefficients (a01 a11 a21 a31 a02 a12 a22 a32) of docs/model.md, reference gait 1:
  * theta3 = a01 + a11 t + a21 t^2 + a31 t^3,

@@ -1,12 +1,12 @@
 /* gait_zd.c - hybrid zero dynamics of a Bezier gait: invariance, restricted Poincare map, constraint figures */
 /* SPDX-License-Identifier: MIT */
-#include "gait_zd.h"
+#include "host_sim/gait_zd.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "gait_io.h"
+#include "host_sim/gait_io.h"
 
 void gait_zd_ref_cfg(const model_params_t *p, ref_ctl_cfg_t *cfg)
 {

@@ -5,9 +5,9 @@
 
 #include <stddef.h>
 
-#include "gait.h"
-#include "model.h"
-#include "ref_ctl.h"
+#include "host_sim/gait.h"
+#include "model/model.h"
+#include "host_sim/ref_ctl.h"
 
 /*
  * On the constraint surface y = 0 (docs/gait.md): q = (theta1, b_swing(s), b_torso(s)),

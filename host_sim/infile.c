@@ -1,6 +1,6 @@
 /* infile.c - open an input file of the host commands: a regular file only, never a FIFO, device or directory */
 /* SPDX-License-Identifier: MIT */
-#include "infile.h"
+#include "host_sim/infile.h"
 
 #include <errno.h>
 #include <fcntl.h>

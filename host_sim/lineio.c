@@ -1,6 +1,6 @@
 /* lineio.c - line-oriented numeric input for the host commands: parsing, skipping, line-numbered errors */
 /* SPDX-License-Identifier: MIT */
-#include "lineio.h"
+#include "host_sim/lineio.h"
 
 #include <errno.h>
 #include <math.h>

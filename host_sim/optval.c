@@ -1,13 +1,13 @@
 /* optval.c - the biped-* commands' option values: a number in a range, a whole number, one of two words */
 /* SPDX-License-Identifier: MIT */
-#include "optval.h"
+#include "host_sim/optval.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "lineio.h"
+#include "host_sim/lineio.h"
 
 int optval_bad(const char *prog, const char *opt, const char *val, const char *want)
 {

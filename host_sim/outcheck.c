@@ -1,6 +1,6 @@
 /* outcheck.c - the commands' write checks: flush or close an output and say what could not be written */
 /* SPDX-License-Identifier: MIT */
-#include "outcheck.h"
+#include "host_sim/outcheck.h"
 
 #include <errno.h>
 #include <string.h>

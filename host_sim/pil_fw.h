@@ -6,7 +6,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "../hal/sim/hal_sim.h"
+#include "hal/sim/hal_sim.h"
 
 typedef struct {
     uint32_t ticks;   /* control ticks to record (1 kHz) */

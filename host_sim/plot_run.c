@@ -4,8 +4,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "lineio.h"
-#include "plot_run.h"
+#include "host_sim/lineio.h"
+#include "host_sim/plot_run.h"
 
 static const char *const SER_COL[NSER] = {"th1_rad", "th2_rad",  "th3_rad",  "dth1_rad_s", "u1_nm",  "u2_nm",
                                           "tau_a_nm", "tau_b_nm", "energy_j", "ctl_s",      "ctl_y1", "ctl_y2"};

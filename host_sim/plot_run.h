@@ -6,8 +6,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "csvread.h"
-#include "svg.h"
+#include "host_sim/csvread.h"
+#include "host_sim/svg.h"
 
 /* biped-plot's command line (host_sim/cmd_plot.c) */
 typedef struct {

@@ -4,7 +4,7 @@
 #include <stdbool.h>
 #include <stdio.h>
 
-#include "plot_run.h"
+#include "host_sim/plot_run.h"
 
 /* ---- stick figures --------------------------------------------------------------------------- */
 

@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "plot_run.h"
+#include "host_sim/plot_run.h"
 
 /* ---- time plots ---------------------------------------------------------------------------- */
 

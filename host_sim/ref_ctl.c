@@ -1,6 +1,6 @@
 /* ref_ctl.c - reference HZD / CTC controller (docs/controller.md) over ref_real_t, with its own model copy */
 /* SPDX-License-Identifier: MIT */
-#include "ref_ctl.h"
+#include "host_sim/ref_ctl.h"
 
 #include <math.h>
 

@@ -1,17 +1,17 @@
 /* sim_init.c - biped-sim's gait choice (compiled-in or file) and its documented initial state: the gait's orbit just after an impact */
 /* SPDX-License-Identifier: MIT */
-#include "sim_init.h"
+#include "host_sim/sim_init.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "gait_io.h"
-#include "gait_stab.h"
-#include "gait_textbook.h"
-#include "gait_zd.h"
-#include "gaits.h"
-#include "ref_ctl.h"
+#include "host_sim/gait_io.h"
+#include "host_sim/gait_stab.h"
+#include "host_sim/gait_textbook.h"
+#include "host_sim/gait_zd.h"
+#include "firmware/gaits.h"
+#include "host_sim/ref_ctl.h"
 
 /* docs/model.md, reference gait 1 (g0 = 9.8, finite-time law): the published pre-impact state */
 static const double BOOK_Q_MINUS_RAD[3] = {0.39269908169872414, -0.39269908169872414, 0.49647};

@@ -6,10 +6,10 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-#include "gait.h"
-#include "model.h"
-#include "plant.h"
-#include "../firmware/gait.h"
+#include "host_sim/gait.h"
+#include "model/model.h"
+#include "host_sim/world/plant.h"
+#include "firmware/gait.h"
 
 /*
  * A gait as biped-sim uses it: the fixed-point gait the firmware runs (fx) and the same

@@ -1,6 +1,6 @@
 /* sim_report.c - biped-sim's per-tick CSV log, per-step table and run summary */
 /* SPDX-License-Identifier: MIT */
-#include "sim_report.h"
+#include "host_sim/sim_report.h"
 
 #include <errno.h>
 #include <math.h>

@@ -7,7 +7,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "plant.h"
+#include "host_sim/world/plant.h"
 
 /*
  * CSV (one row per control tick, after the tick's integration; docs/simulator.md):

@@ -1,14 +1,14 @@
 /* sim_walk.c - the closed loop of biped-sim: the fixed-point firmware (fw_tick) on the lockstep sim HAL, start-up, injection */
 /* SPDX-License-Identifier: MIT */
-#include "sim_walk.h"
+#include "host_sim/sim_walk.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
 
-#include "gaits.h"
-#include "model_fx.h"
+#include "firmware/gaits.h"
+#include "model/model_fx.h"
 
 const char SIM_INJECT_KINDS[] = "imu-invalid imu-stale hip-a-invalid hip-a-stale hip-b-invalid hip-b-stale "
                                 "contact-invalid contact-stale drive-a drive-b deadline";

@@ -7,9 +7,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "fw.h"
-#include "sim/hal_sim.h"
-#include "sim_report.h"
+#include "firmware/fw.h"
+#include "hal/sim/hal_sim.h"
+#include "host_sim/sim_report.h"
 
 /*
  * Start-up (docs/walking.md): sim_walk_start configures hal/sim (plant, initial state,

@@ -1,13 +1,13 @@
 /* svg.c - a small SVG writer: primitives, escaped text, and x-y plot panels with ticks and legends */
 /* SPDX-License-Identifier: MIT */
-#include "svg.h"
+#include "host_sim/svg.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <string.h>
 
-#include "outcheck.h"
+#include "host_sim/outcheck.h"
 
 #define SVG_FONT "font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\""
 

@@ -47,7 +47,7 @@ MCU_BOARDSRC_m3     := hal/mcu/board_mps2.c
 MCU_BOARDSRC_rv32   := hal/mcu/board_virt.c
 
 # the control path: fixed point only (no C library headers either: -nostdinc + GCC's own)
-MCU_CTL_SRCS := $(sort $(filter-out model/model_fx_conv.c,$(wildcard model/fx*.c model/model_fx*.c)) $(wildcard firmware/*.c))
+MCU_CTL_SRCS := $(sort $(filter-out model/model_fx_conv.c,$(wildcard model/fx*.c model/model_fx*.c)) $(wildcard firmware/*.c hal/can/*.c))
 # the HAL per core: startup + control tick (SysTick on Cortex-M, the CLINT timer on RISC-V)
 MCU_HAL_COMMON := hal/mcu/hal_mcu.c hal/mcu/semihost.c hal/mcu/mcu_mem.c
 MCU_HAL_SRCS_ARM := hal/mcu/startup.c hal/mcu/tick_systick.c $(MCU_HAL_COMMON)
@@ -55,7 +55,7 @@ MCU_HAL_SRCS_m4f := $(MCU_HAL_SRCS_ARM)
 MCU_HAL_SRCS_m4f-hw := $(MCU_HAL_SRCS_ARM)
 MCU_HAL_SRCS_m3 := $(MCU_HAL_SRCS_ARM)
 MCU_HAL_SRCS_rv32 := hal/mcu/start_rv32.S hal/mcu/startup_rv32.c hal/mcu/tick_clint.c $(MCU_HAL_COMMON)
-MCU_CFLAGS := $(WARN) $(INC) -Ihal/mcu -Itests/mcu -O2 -g -ffreestanding -fno-common -ffunction-sections -fdata-sections \
+MCU_CFLAGS := $(WARN) $(INC) -O2 -g -ffreestanding -fno-common -ffunction-sections -fdata-sections \
               -fstack-usage -fno-tree-loop-distribute-patterns -nostdinc
 # code generation of the law (firmware/ctl_fast.c; the same arithmetic, the PIL checks it bit
 # for bit): GCC's register renaming after allocation (~35 fewer moves a tick on the M4F), on
@@ -64,13 +64,13 @@ MCU_CFLAGS := $(WARN) $(INC) -Ihal/mcu -Itests/mcu -O2 -g -ffreestanding -fno-co
 # Thumb-2: 16 instructions fewer a tick on the M4F (measured; the same arithmetic).
 $(foreach v,m4f m4f-hw m3,$(MCU_BUILD)/$(v)/obj/firmware/ctl_fast.o): MCU_OBJ_CFLAGS := -O3 -frename-registers
 $(MCU_BUILD)/rv32/obj/firmware/ctl_fast.o: MCU_OBJ_CFLAGS := -fschedule-insns -fsched-pressure -frename-registers
-# the drive link's protocol and policy (firmware/can_*.c) run once a tick outside fw_step: built
+# the drive link's protocol and policy (hal/can/can_*.c) run once a tick outside fw_step: built
 # for size (-Os: 800 B less flash in the chip's control image, which holds the 16 KiB goal)
-$(foreach v,$(MCU_VARIANTS),$(foreach f,can_policy can_proto can_imu,$(MCU_BUILD)/$(v)/obj/firmware/$(f).o)): MCU_OBJ_CFLAGS := -Os
+$(foreach v,$(MCU_VARIANTS),$(foreach f,can_policy can_proto can_imu,$(MCU_BUILD)/$(v)/obj/hal/can/$(f).o)): MCU_OBJ_CFLAGS := -Os
 # and the set-up (firmware/ctl_prep.c, fw_init.c: at fw_init and on new model parameters only)
 $(foreach v,$(MCU_VARIANTS),$(foreach f,ctl_prep fw_init,$(MCU_BUILD)/$(v)/obj/firmware/$(f).o)): MCU_OBJ_CFLAGS := -Os
 # likewise the board bring-up and the bus driver under the link (once at reset / once a tick)
-$(foreach v,m4f m4f-hw,$(foreach f,board_stm32f405 bxcan can_bxcan link_can app_loop,$(MCU_BUILD)/$(v)/obj/hal/mcu/$(f).o)): MCU_OBJ_CFLAGS := -Os
+$(foreach v,m4f m4f-hw,$(foreach f,board_stm32f405 bxcan can_bxcan link_can,$(MCU_BUILD)/$(v)/obj/hal/mcu/$(f).o) $(MCU_BUILD)/$(v)/obj/firmware/app/app_loop.o): MCU_OBJ_CFLAGS := -Os
 MCU_LDFLAGS := -nostdlib -Wl,--gc-sections -Llinker -Wl,--fatal-warnings
 # the float/double twin (host_sim/ref_ctl.c) needs <math.h>'s prototypes; tests/mcu/twin_libm.c defines them
 MCU_TWIN_CFLAGS := $(MCU_CFLAGS) -Itests/mcu/include
@@ -88,10 +88,10 @@ HAVE_FW       := $(wildcard firmware/fw.h)
 # (link_none.c) unless an image names another; the chip's control image runs the CAN drive link
 # over bxCAN, pil_link the same link over a recorded bus (its transport is in the test)
 MCU_LINK_DEFAULT := hal/mcu/link_none.c
-MCU_LINK_m4f-hw_control := hal/mcu/link_can.c hal/mcu/can_bxcan.c hal/mcu/app_loop.c
-MCU_LINK_pil_link := hal/mcu/link_can.c hal/mcu/app_loop.c
-MCU_LINK_pil_link_bad := hal/mcu/link_can.c hal/mcu/app_loop.c
-MCU_LINK_link_ops := hal/mcu/link_can.c hal/mcu/app_loop.c
+MCU_LINK_m4f-hw_control := hal/mcu/link_can.c hal/mcu/can_bxcan.c firmware/app/app_loop.c
+MCU_LINK_pil_link := hal/mcu/link_can.c firmware/app/app_loop.c
+MCU_LINK_pil_link_bad := hal/mcu/link_can.c firmware/app/app_loop.c
+MCU_LINK_link_ops := hal/mcu/link_can.c firmware/app/app_loop.c
 mcu_link_srcs = $(or $(MCU_LINK_$(1)_$(2)),$(MCU_LINK_$(2)),$(MCU_LINK_DEFAULT))
 
 # images built for every emulated variant; the hardware variant gets the control image only
@@ -112,7 +112,7 @@ MCU_SRC_pil_link_bad  := tests/mcu/pil_link.c $(MCU_BUILD)/gen/pil_link_bad.c $(
 MCU_SRC_link_ops      := tests/mcu/link_ops.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_fw      := tests/mcu/bench_fw.c tests/mcu/bench_mark.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_slow    := tests/mcu/bench_slow.c tests/mcu/bench_mark.c $(MCU_BUILD)/gen/pil_fw_vec.c $(MCU_CTL_SRCS)
-MCU_SRC_control       := hal/mcu/app_main.c $(MCU_CTL_SRCS)
+MCU_SRC_control       := firmware/app/app_main.c $(MCU_CTL_SRCS)
 MCU_SRC_bench_ref     := tests/mcu/bench_ref.c tests/mcu/bench_mark.c tests/mcu/twin_libm.c host_sim/ref_ctl.c
 MCU_SRC_bench_ref_f   := $(MCU_SRC_bench_ref)
 # rv32 images: the same set, plus the float twin
@@ -166,13 +166,13 @@ MCU_ELFS := $(foreach v,m4f m3,$(foreach i,$(MCU_IMAGES),$(MCU_BUILD)/$(v)/$(i).
 
 # rv32: the same sources (HAL, control path, PIL/selftest images; not bench_mark.c, GCC's noipa)
 # compile warning-free with clang for riscv32 too (compile only; the images are GCC's)
-MCU_RV_CLANG_SRCS := $(filter %.c,$(MCU_HAL_SRCS_rv32) $(MCU_BOARDSRC_rv32)) hal/mcu/link_none.c hal/mcu/link_can.c hal/mcu/app_loop.c \
-                     $(MCU_CTL_SRCS) hal/mcu/app_main.c \
+MCU_RV_CLANG_SRCS := $(filter %.c,$(MCU_HAL_SRCS_rv32) $(MCU_BOARDSRC_rv32)) hal/mcu/link_none.c hal/mcu/link_can.c firmware/app/app_loop.c \
+                     $(MCU_CTL_SRCS) firmware/app/app_main.c \
                      tests/mcu/selftest.c tests/mcu/faulttest.c $(if $(HAVE_MODEL_FX),tests/mcu/pil_qddot.c) $(if $(HAVE_FW),tests/mcu/pil_fw.c tests/mcu/pil_link.c tests/mcu/link_ops.c)
 MCU_RV_CLANG_OBJS := $(patsubst %.c,$(MCU_BUILD)/rv32/clang/%.o,$(MCU_RV_CLANG_SRCS))
 $(MCU_BUILD)/rv32/clang/%.o: %.c
 	@mkdir -p $(@D)
-	$(CLANG) --target=riscv32-unknown-elf -march=rv32imac -mabi=ilp32 -mcmodel=medany $(WARN) $(INC) -Ihal/mcu -Itests/mcu -O2 \
+	$(CLANG) --target=riscv32-unknown-elf -march=rv32imac -mabi=ilp32 -mcmodel=medany $(WARN) $(INC) -O2 \
 	    -ffreestanding -nostdinc -isystem $(MCU_CLANG_RESDIR)/include $(MCU_DEFS_rv32) -c $< -o $@
 # the link must fail when RAM cannot hold .data + .bss + the stack (linker/sections_rv32.ld ASSERT):
 # link the selftest with a 64 KiB stack (all of RAM) and require the ASSERT's message

@@ -3,7 +3,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "fx.h"
+#include "model/fx.h"
 
 /*
  * Portability: the rounding shifts below use >> on negative int64_t values, which C11

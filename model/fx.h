@@ -85,6 +85,6 @@ typedef int32_t q16_15_t;
 #define FX_PI_Q3_28 ((q3_28_t)843314857L)  /* pi * 2^28 = 843314856.53 */
 
 /* Declarations of the arithmetic; fx.c and fx_trig.c implement them. */
-#include "fx_ops.h"
+#include "model/fx_ops.h"
 
 #endif /* FX_H */

@@ -2,8 +2,8 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "fx.h"
-#include "fx_mulh.h"
+#include "model/fx.h"
+#include "model/fx_mulh.h"
 
 /*
  * Method (no floating point, no division, no table but SIN_TAB; every multiply a 32x32

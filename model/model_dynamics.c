@@ -2,7 +2,7 @@
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
 
-#include "model.h"
+#include "model/model.h"
 
 /* Inertia matrix D(q), eq (3). D23 = D32 = 0. */
 void model_D(const model_params_t *p, const double q_rad[3], double D[3][3])

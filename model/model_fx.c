@@ -3,7 +3,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "model_fx.h"
+#include "model/model_fx.h"
 
 /*
  * Formats (f = fraction bits; LSB = 2^-f; int64 intermediates are exact products):

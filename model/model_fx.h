@@ -3,7 +3,7 @@
 #ifndef MODEL_FX_H
 #define MODEL_FX_H
 
-#include "fx.h"
+#include "model/fx.h"
 
 /*
  * The same definitions as model.h (same conventions, same equation numbers) in the
@@ -77,7 +77,7 @@ model_fx_err_t model_fx_qddot(const model_fx_params_t *p, const q2_29_t q_rad[3]
 /* ---- host only (model/model_fx_conv.c uses double; not in the firmware build) ---- */
 #include <stddef.h>
 
-#include "model.h"
+#include "model/model.h"
 /* Fill *out from physical parameters, rounded to nearest as FX_CONST does. Returns
  * MODEL_FX_ENULL, MODEL_FX_EPARAM (model_params_validate fails, or a field or a
  * solve coefficient does not fit its format with the limits above) or OK. */

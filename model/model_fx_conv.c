@@ -5,7 +5,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "model_fx.h"
+#include "model/model_fx.h"
 
 /* The conversion's state: bad once a limit is hit; the first one hit, as text. */
 typedef struct {

@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "model.h"
+#include "model/model.h"
 
 #define NE 5 /* extended coordinates (t1, t2, t3, x_st, z_st) */
 

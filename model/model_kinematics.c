@@ -2,7 +2,7 @@
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
 
-#include "model.h"
+#include "model/model.h"
 
 /*
  * Geometry (model.h, docs/model.md "Conventions"), stance foot at the origin, x forward, z up:

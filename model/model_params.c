@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "model.h"
+#include "model/model.h"
 
 const model_params_t MODEL_PARAMS_DEFAULT = {
     .r_m = 1.0, .l_m = 0.5, .m_kg = 5.0, .mh_kg = 15.0, .mt_kg = 10.0, .g_m_s2 = 9.81,

@@ -7,10 +7,10 @@
 #include <math.h>
 #include <string.h>
 
-#include "ctl.h"
-#include "gaits.h"
-#include "ref_ctl.h"
-#include "testutil.h"
+#include "firmware/ctl.h"
+#include "firmware/gaits.h"
+#include "host_sim/ref_ctl.h"
+#include "tests/testutil.h"
 
 #define P29 (1.0 / 536870912.0)
 #define P30 (0.5 * P29)

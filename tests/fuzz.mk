@@ -13,7 +13,7 @@ FUZZ_CFLAGS  := $(WARN) $(INC) $(HOST_DEFS) -O1 -g -MMD -MP -fno-omit-frame-poin
 FUZZ_LDFLAGS := -fsanitize=fuzzer,address,undefined
 
 # what each target parses, and the sources that takes
-FUZZ_LIB_fuzz_can_rx  := firmware/can_proto.c firmware/can_imu.c firmware/can_policy.c host_sim/drive.c
+FUZZ_LIB_fuzz_can_rx  := hal/can/can_proto.c hal/can/can_imu.c hal/can/can_policy.c host_sim/world/drive.c
 # every parser reads numbers with lineio_number (lineio.c); gait_io.c's gait_to_fx runs the firmware's ctl_prepare with the default model and gains
 FUZZ_LIB_fuzz_gait    := host_sim/gait_io.c host_sim/lineio.c host_sim/infile.c host_sim/outcheck.c firmware/ctl_prep.c firmware/ctl_math.c firmware/fw_init.c \
                          firmware/fw_names.c firmware/fw_estimator.c model/model_fx.c model/fx.c model/fx_trig.c

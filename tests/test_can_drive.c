@@ -9,9 +9,9 @@
 
 #include <cmocka.h>
 
-#include "can_config.h"
-#include "can_mem.h"
-#include "drive.h"
+#include "hal/can/can_config.h"
+#include "host_sim/world/can_mem.h"
+#include "host_sim/world/drive.h"
 
 static const double T_LSB_NM = 130.0 / 4095; /* +-65 N m over 12 bits */
 

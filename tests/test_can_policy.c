@@ -1,4 +1,4 @@
-/* test_can_policy.c - the SocketCAN backend's pure logic: validation, stale -> degrade -> safe, latch, re-enable */
+/* test_can_policy.c - the drive link's pure logic (hal/can/can_policy.c): validation, stale -> degrade -> safe, latch, re-enable */
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <setjmp.h>
@@ -9,8 +9,8 @@
 
 #include <cmocka.h>
 
-#include "../firmware/can_policy.h"
-#include "can_config.h"
+#include "hal/can/can_policy.h"
+#include "hal/can/can_config.h"
 
 static can_frame8_t reply(uint8_t drive, uint8_t fault)
 {
@@ -165,7 +165,7 @@ static void test_never_heard_drive_goes_safe_after_20ms(void **state)
     assert_int_equal(p.mode, CAN_POLICY_SAFE);
 }
 
-/* The mounting (firmware/can_config.h): phi = dir p_drive + zero wrapped to [-pi, pi), rates
+/* The mounting (hal/can/can_config.h): phi = dir p_drive + zero wrapped to [-pi, pi), rates
  * times dir, the torque field dir u. References worked by hand; tolerances one wire LSB
  * (position 25/65535 rad, rate 100/4095 rad/s, torque 130/4095 N m) plus the q-format roundings. */
 static void test_mounting_direction_and_zero(void **state)

@@ -9,9 +9,9 @@
 
 #include <cmocka.h>
 
-#include "can_config.h"
-#include "can_imu.h"
-#include "can_proto.h"
+#include "hal/can/can_config.h"
+#include "hal/can/can_imu.h"
+#include "hal/can/can_proto.h"
 
 /* The ranges of the published vectors (docs/can.md, "The drive protocol"): p +-12.5, v +-50,
  * kp 0..500, kd 0..5, t +-18. */

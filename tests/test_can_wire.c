@@ -9,8 +9,8 @@
 
 #include <cmocka.h>
 
-#include "can_config.h"
-#include "sim/hal_sim_wire.h"
+#include "hal/can/can_config.h"
+#include "hal/sim/hal_sim_wire.h"
 
 static plant_t g_plant;
 static hal_sim_wire_t g_w;

@@ -9,9 +9,9 @@
 
 #include <cmocka.h>
 
-#include "ctl.h"
-#include "gaits.h"
-#include "testutil.h"
+#include "firmware/ctl.h"
+#include "firmware/gaits.h"
+#include "tests/testutil.h"
 
 #define P29 (1.0 / 536870912.0) /* 2^-29 */
 #define P28 (2.0 * P29)

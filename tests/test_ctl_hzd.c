@@ -10,14 +10,14 @@
 
 #include <cmocka.h>
 
-#include "ctl.h"
-#include "ctl_fast_ops.h"
-#include "gaits.h"
-#include "model.h"
-#include "model_fx.h"
-#include "ref_ctl.h"
-#include "testutil.h"
-#include "ctl_states.h"
+#include "firmware/ctl.h"
+#include "firmware/ctl_fast_ops.h"
+#include "firmware/gaits.h"
+#include "model/model.h"
+#include "model/model_fx.h"
+#include "host_sim/ref_ctl.h"
+#include "tests/testutil.h"
+#include "tests/ctl_states.h"
 
 static const ctl_gains_t GAINS = {FX_Q16_15(100.0), FX_Q16_15(20.0)};
 

@@ -10,16 +10,16 @@
 
 #include <cmocka.h>
 
-#include "ctl.h"
-#include "fx_ops.h"
-#include "gaits.h"
-#include "model.h"
-#include "model_fx.h"
-#include "ref_ctl.h"
-#include "sim_init.h"
-#include "sim_walk.h"
-#include "testutil.h"
-#include "ctl_states.h"
+#include "firmware/ctl.h"
+#include "model/fx_ops.h"
+#include "firmware/gaits.h"
+#include "model/model.h"
+#include "model/model_fx.h"
+#include "host_sim/ref_ctl.h"
+#include "host_sim/sim_init.h"
+#include "host_sim/sim_walk.h"
+#include "tests/testutil.h"
+#include "tests/ctl_states.h"
 
 /*
  * The bound. Both laws evaluate the formulas of docs/controller.md (ctl_hzd.c) with the same

@@ -9,10 +9,10 @@
 
 #include <cmocka.h>
 
-#include "fw.h"
-#include "ctl.h"
-#include "fw_estimator.h"
-#include "gaits.h"
+#include "firmware/fw.h"
+#include "firmware/ctl.h"
+#include "firmware/fw_estimator.h"
+#include "firmware/gaits.h"
 
 /*
  * Sensors of a walker standing on leg A at phase s of GAIT_DEFAULT: theta3 = 0, stance

@@ -10,11 +10,11 @@
 
 #include <cmocka.h>
 
-#include "fw.h"
-#include "gaits.h"
-#include "hal.h"
-#include "model.h"
-#include "testutil.h"
+#include "firmware/fw.h"
+#include "firmware/gaits.h"
+#include "hal/hal.h"
+#include "model/model.h"
+#include "tests/testutil.h"
 
 #define P29 (1.0 / 536870912.0)
 #define P26 (8.0 * P29)

@@ -9,9 +9,9 @@
 
 #include <cmocka.h>
 
-#include "fx.h"
-#include "fx_mulh.h"
-#include "testutil.h"
+#include "model/fx.h"
+#include "model/fx_mulh.h"
+#include "tests/testutil.h"
 
 /* The references use the host's 128-bit integers (GCC and Clang on x86-64). */
 __extension__ typedef __int128 i128;

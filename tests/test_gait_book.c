@@ -8,8 +8,8 @@
 
 #include <cmocka.h>
 
-#include "gait_textbook.h"
-#include "ref_ctl.h"
+#include "host_sim/gait_textbook.h"
+#include "host_sim/ref_ctl.h"
 
 /* The published outputs, evaluated directly from docs/model.md (independent of the
  * conversion): a = (0.512, 0.073, 0.035, -0.819, -2.27, 3.26, 3.11, 1.89). */

@@ -9,13 +9,13 @@
 
 #include <cmocka.h>
 
-#include "gait_book.h"    /* firmware/: GAIT_BOOK_INIT */
-#include "gait_default.h" /* firmware/: GAIT_DEFAULT_INIT */
-#include "gait_io.h"
-#include "gait_opt.h"
-#include "gait_zd.h"
-#include "model.h"
-#include "ref_ctl.h"
+#include "firmware/gait_book.h"    /* firmware/: GAIT_BOOK_INIT */
+#include "firmware/gait_default.h" /* firmware/: GAIT_DEFAULT_INIT */
+#include "host_sim/gait_io.h"
+#include "host_sim/gait_opt.h"
+#include "host_sim/gait_zd.h"
+#include "model/model.h"
+#include "host_sim/ref_ctl.h"
 
 static void load(const char *path, gait_t *g)
 {

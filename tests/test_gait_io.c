@@ -14,8 +14,8 @@
 
 #include <cmocka.h>
 
-#include "gait_textbook.h"
-#include "gait_io.h"
+#include "host_sim/gait_textbook.h"
+#include "host_sim/gait_io.h"
 
 static void test_round_trip_is_exact(void **state)
 {

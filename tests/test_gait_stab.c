@@ -9,10 +9,10 @@
 
 #include <cmocka.h>
 
-#include "gait_io.h"
-#include "gait_stab.h"
-#include "gait_textbook.h"
-#include "gait_zd.h"
+#include "host_sim/gait_io.h"
+#include "host_sim/gait_stab.h"
+#include "host_sim/gait_textbook.h"
+#include "host_sim/gait_zd.h"
 
 /* Companion matrix of prod (l - r_i) for known roots: its spectrum is exactly the roots. */
 static void test_eigenvalues_of_known_spectrum(void **state)

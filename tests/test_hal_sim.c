@@ -9,8 +9,8 @@
 
 #include <cmocka.h>
 
-#include "hal.h"
-#include "sim/hal_sim.h"
+#include "hal/hal.h"
+#include "hal/sim/hal_sim.h"
 
 static const double PI = 3.14159265358979323846;
 #define LSB_Q2_29 (1.0 / 536870912.0)

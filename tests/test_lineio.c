@@ -10,7 +10,7 @@
 
 #include <cmocka.h>
 
-#include "lineio.h"
+#include "host_sim/lineio.h"
 
 static void test_parse_accepts_blank_separated_numbers(void **state)
 {

@@ -9,8 +9,8 @@
 
 #include <cmocka.h>
 
-#include "model.h"
-#include "testutil.h"
+#include "model/model.h"
+#include "tests/testutil.h"
 
 /* ---- deterministic random states ------------------------------------------------- */
 static uint64_t rng_state = 0x9e3779b97f4a7c15u;

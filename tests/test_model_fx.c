@@ -10,9 +10,9 @@
 
 #include <cmocka.h>
 
-#include "model.h"
-#include "model_fx.h"
-#include "testutil.h"
+#include "model/model.h"
+#include "model/model_fx.h"
+#include "tests/testutil.h"
 
 #define N_STATES 100000
 

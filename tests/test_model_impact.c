@@ -9,8 +9,8 @@
 
 #include <cmocka.h>
 
-#include "model.h"
-#include "testutil.h"
+#include "model/model.h"
+#include "tests/testutil.h"
 
 static uint64_t rng_state = 0x2545f4914f6cdd1du;
 static double urand(double lo, double hi) { return test_urand_xorshift(&rng_state, lo, hi); }

@@ -9,10 +9,10 @@
 
 #include <cmocka.h>
 
-#include "fw.h"
-#include "gaits.h"
-#include "model.h"
-#include "model_fx.h"
+#include "firmware/fw.h"
+#include "firmware/gaits.h"
+#include "model/model.h"
+#include "model/model_fx.h"
 
 static void test_defaults_are_valid(void **state)
 {

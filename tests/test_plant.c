@@ -9,8 +9,8 @@
 
 #include <cmocka.h>
 
-#include "model.h"
-#include "plant.h"
+#include "model/model.h"
+#include "host_sim/world/plant.h"
 
 static const double PI = 3.14159265358979323846;
 

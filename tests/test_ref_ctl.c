@@ -9,11 +9,11 @@
 
 #include <cmocka.h>
 
-#include "gait_textbook.h"
-#include "gait_io.h"
-#include "gait_zd.h"
-#include "model.h"
-#include "ref_ctl.h"
+#include "host_sim/gait_textbook.h"
+#include "host_sim/gait_io.h"
+#include "host_sim/gait_zd.h"
+#include "model/model.h"
+#include "host_sim/ref_ctl.h"
 
 static double urand(unsigned *seed, double lo, double hi)
 {

@@ -10,9 +10,9 @@
 
 #include <cmocka.h>
 
-#include "gait_zd.h"
-#include "model.h"
-#include "sim_init.h"
+#include "host_sim/gait_zd.h"
+#include "model/model.h"
+#include "host_sim/sim_init.h"
 
 static void load(const char *name, sim_gait_t *g)
 {

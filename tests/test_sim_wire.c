@@ -10,8 +10,8 @@
 
 #include <cmocka.h>
 
-#include "can_mem.h"
-#include "sim_walk.h"
+#include "host_sim/world/can_mem.h"
+#include "host_sim/sim_walk.h"
 
 /* Torque field LSB (docs/can.md, eq S1: 12 bits over [-65, 65] N m). */
 static const double T_LSB_NM = 130.0 / 4095.0;
@@ -98,7 +98,7 @@ static void test_walks_with_quantised_torque_and_late_readings(void **st)
     (void)walk_checked(dir, zero);
 }
 
-/* Drives mounted the other way round and zeroed away from phi = 0 (firmware/can_config.h's
+/* Drives mounted the other way round and zeroed away from phi = 0 (hal/can/can_config.h's
  * mounting, on both ends): walk_checked's per-tick checks of what the firmware reads (phi within
  * one wire LSB) and what the joints get (the torque lattice) hold for every mounting, and the
  * walk is the same one. With the zeros moved only, the 20 steps take the same ticks to within 5

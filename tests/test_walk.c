@@ -10,11 +10,11 @@
 
 #include <cmocka.h>
 
-#include "gait_io.h"
-#include "model.h"
-#include "ref_ctl.h"
-#include "sim_init.h"
-#include "sim_walk.h"
+#include "host_sim/gait_io.h"
+#include "model/model.h"
+#include "host_sim/ref_ctl.h"
+#include "host_sim/sim_init.h"
+#include "host_sim/sim_walk.h"
 
 static sim_walk_t W; /* large: static */
 

@@ -10,12 +10,12 @@
 
 #include <cmocka.h>
 
-#include "gait_zd.h"
-#include "gaits.h"
-#include "model_fx.h"
-#include "sim_init.h"
-#include "sim_report.h"
-#include "sim_walk.h"
+#include "host_sim/gait_zd.h"
+#include "firmware/gaits.h"
+#include "model/model_fx.h"
+#include "host_sim/sim_init.h"
+#include "host_sim/sim_report.h"
+#include "host_sim/sim_walk.h"
 
 static sim_walk_t W; /* large: static */
 

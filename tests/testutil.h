@@ -8,7 +8,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "model.h"
+#include "model/model.h"
 
 /* |a - b| <= tol in double (cmocka's assert_float_equal works in float). */
 #define assert_near(a, b, tol)                                                                        \

@@ -1,7 +1,7 @@
 /* board_mps2.c - board support for the Arm MPS2 AN385 (Cortex-M3, no FPU) as QEMU models it */
 /* SPDX-License-Identifier: MIT */
-#include "mcu_board.h"
-#include "mcu_regs.h"
+#include "hal/mcu/mcu_board.h"
+#include "hal/mcu/mcu_regs.h"
 
 /* The FPGA image runs the core at a fixed 25 MHz (QEMU's mps2 SYSCLK); nothing to set up. */
 #define BOARD_MPS2_CPU_HZ 25000000u

@@ -1,10 +1,10 @@
 /* board_stm32f405.c - board support for the STM32F405 (Cortex-M4F): 168 MHz from an 8 MHz HSE, flash wait states, CAN1 */
 /* SPDX-License-Identifier: MIT */
-#include "mcu_board.h"
+#include "hal/mcu/mcu_board.h"
 
-#include "bxcan.h"
-#include "can_config.h"
-#include "mcu_regs.h"
+#include "hal/mcu/bxcan.h"
+#include "hal/can/can_config.h"
+#include "hal/mcu/mcu_regs.h"
 
 /*
  * Clock tree (RM0090 section 6): HSE 8 MHz crystal -> PLL M=8, N=336, P=2 -> SYSCLK 168 MHz,

@@ -1,6 +1,6 @@
 /* board_virt.c - board support for QEMU's RISC-V `virt` machine (rv32imac, no FPU): nothing to clock, no drives */
 /* SPDX-License-Identifier: MIT */
-#include "mcu_board.h"
+#include "hal/mcu/mcu_board.h"
 
 /*
  * QEMU's virt has no defined core clock: under -icount shift=N it executes one instruction

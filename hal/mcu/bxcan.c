@@ -1,10 +1,10 @@
 /* bxcan.c - STM32F405 bxCAN1 driver at register level; hardware only, the emulator stubs CAN (see bxcan.h) */
 /* SPDX-License-Identifier: MIT */
-#include "bxcan.h"
+#include "hal/mcu/bxcan.h"
 
 #include <stddef.h>
 
-#include "mcu_regs.h"
+#include "hal/mcu/mcu_regs.h"
 
 /* RCC and GPIOB (RM0090 6.3, 8.4) */
 #define RCC_AHB1ENR MCU_REG32(0x40023830u)

@@ -1,11 +1,11 @@
 /* can_bxcan.c - the drive link's frame transport on the STM32F405: mcu_can.h over bxCAN1 (bxcan.c); hardware only, the emulator stubs CAN */
 /* SPDX-License-Identifier: MIT */
-#include "bxcan.h"
-#include "mcu_can.h"
+#include "hal/mcu/bxcan.h"
+#include "hal/mcu/mcu_can.h"
 
 /*
  * NOT TESTED BY THE EMULATOR (bxcan.h): QEMU's netduinoplus2 has no CAN. What runs under
- * QEMU is the drive link above this file (link_can.c + firmware/can_policy.c), fed from a
+ * QEMU is the drive link above this file (link_can.c + hal/can/can_policy.c), fed from a
  * recorded bus by tests/mcu/pil_link.c. This file only converts frames and status.
  * mcu_board_init() (board_stm32f405.c) brings CAN1 up early with the four IDs; here
  * mcu_can_init reports how that went.

@@ -1,12 +1,12 @@
 /* hal_mcu.c - the MCU backend of hal.h: control tick (mcu_tick.h: SysTick or CLINT), time, faults; sensors and torques through the image's link (mcu_link.h) */
 /* SPDX-License-Identifier: MIT */
-#include "hal_mcu.h"
+#include "hal/mcu/hal_mcu.h"
 
-#include "mcu_board.h"
-#include "mcu_link.h"
-#include "mcu_regs.h"
-#include "mcu_tick.h"
-#include "semihost.h"
+#include "hal/mcu/mcu_board.h"
+#include "hal/mcu/mcu_link.h"
+#include "hal/mcu/mcu_regs.h"
+#include "hal/mcu/mcu_tick.h"
+#include "hal/mcu/semihost.h"
 
 static volatile uint32_t s_ticks;  /* written by hal_mcu_on_tick (the timer interrupt) only */
 static uint32_t s_seen;            /* tick count at the last hal_wait_next_tick return */

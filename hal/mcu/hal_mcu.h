@@ -6,7 +6,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "../hal.h"
+#include "hal/hal.h"
 
 /*
  * The MCU backend of hal.h (hal/mcu/hal_mcu.c):

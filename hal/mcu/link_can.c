@@ -1,10 +1,10 @@
-/* link_can.c - hal_mcu.c's drive link: firmware/can_policy.c over a frame transport (mcu_can.h); poll, drain, fault policy, as hal/socketcan */
+/* link_can.c - hal_mcu.c's drive link: hal/can/can_policy.c over a frame transport (mcu_can.h); poll, drain, fault policy, as hal/socketcan */
 /* SPDX-License-Identifier: MIT */
-#include "can_config.h"
-#include "can_policy.h"
-#include "hal_mcu.h"
-#include "mcu_can.h"
-#include "mcu_link.h"
+#include "hal/can/can_config.h"
+#include "hal/can/can_policy.h"
+#include "hal/mcu/hal_mcu.h"
+#include "hal/mcu/mcu_can.h"
+#include "hal/mcu/mcu_link.h"
 
 /*
  * A tick, as hal/socketcan in lockstep and hal/sim's CAN wire (the same can_policy):

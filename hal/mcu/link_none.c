@@ -1,8 +1,8 @@
 /* link_none.c - hal_mcu.c's data side without a bus: the sensor snapshot an image sets and the torque latch it reads (PIL and emulated images) */
 /* SPDX-License-Identifier: MIT */
-#include "hal_mcu.h"
-#include "mcu_board.h"
-#include "mcu_link.h"
+#include "hal/mcu/hal_mcu.h"
+#include "hal/mcu/mcu_board.h"
+#include "hal/mcu/mcu_link.h"
 
 static bool s_enabled;
 static bool s_have_sensors;

@@ -5,7 +5,7 @@
 
 #include <stdbool.h>
 
-#include "can_proto.h"
+#include "hal/can/can_proto.h"
 
 typedef enum {
     MCU_CAN_OK = 0,      /* sent / received one frame */

@@ -6,14 +6,14 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "../hal.h"
-#include "can_policy.h"
+#include "hal/hal.h"
+#include "hal/can/can_policy.h"
 
 /*
  * hal_mcu.c owns the tick and the time; one link file per image owns the data:
  *   link_none.c  a sensor snapshot set by the image (hal_mcu_set_sensors: the PIL images,
  *                the emulated control image's stub) and a torque latch (hal_mcu_get_torques);
- *   link_can.c   the drive link: firmware/can_policy.c (the same policy, frames and fault
+ *   link_can.c   the drive link: hal/can/can_policy.c (the same policy, frames and fault
  *                handling as hal/socketcan and hal/sim's CAN wire) over a frame transport
  *                (mcu_can.h: can_bxcan.c on the STM32F405, a recorded bus in tests/mcu/pil_link.c).
  * The link's clock is the tick grid: t_us = ticks * period, the instants hal/sim's CAN wire

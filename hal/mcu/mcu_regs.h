@@ -8,7 +8,7 @@
 #define MCU_REG32(addr) (*(volatile uint32_t *)(uintptr_t)(addr))
 
 #if defined(__riscv)
-#include "mcu_regs_rv32.h"
+#include "hal/mcu/mcu_regs_rv32.h"
 #else
 
 /* SysTick, ARMv7-M ARM B3.3 */

@@ -1,10 +1,10 @@
 /* semihost.c - semihosting calls (ARM bkpt, RISC-V ebreak sequence) and our own integer formatting (no printf, no C library) */
 /* SPDX-License-Identifier: MIT */
-#include "semihost.h"
+#include "hal/mcu/semihost.h"
 
 #include <stddef.h>
 
-#include "mcu_regs.h"
+#include "hal/mcu/mcu_regs.h"
 
 #define SH_SYS_WRITE0 0x04
 #define SH_SYS_EXIT_EXTENDED 0x20

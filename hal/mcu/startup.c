@@ -2,9 +2,9 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "mcu_board.h"
-#include "mcu_regs.h"
-#include "semihost.h"
+#include "hal/mcu/mcu_board.h"
+#include "hal/mcu/mcu_regs.h"
+#include "hal/mcu/semihost.h"
 
 /* Linker symbols (linker/sections.ld). Only their addresses mean anything. */
 extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[], _estack[];

@@ -3,11 +3,11 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "hal_mcu.h"
-#include "mcu_board.h"
-#include "mcu_regs.h"
-#include "mcu_tick.h"
-#include "semihost.h"
+#include "hal/mcu/hal_mcu.h"
+#include "hal/mcu/mcu_board.h"
+#include "hal/mcu/mcu_regs.h"
+#include "hal/mcu/mcu_tick.h"
+#include "hal/mcu/semihost.h"
 
 /* Linker symbols (linker/sections_rv32.ld). Only their addresses mean anything. */
 extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[], _sstack[], _estack[];

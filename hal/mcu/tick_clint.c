@@ -1,8 +1,8 @@
 /* tick_clint.c - the control tick on RISC-V: the CLINT machine timer (mtime/mtimecmp), re-armed each period, standing in for SysTick */
 /* SPDX-License-Identifier: MIT */
-#include "mcu_board.h"
-#include "mcu_regs.h"
-#include "mcu_tick.h"
+#include "hal/mcu/mcu_board.h"
+#include "hal/mcu/mcu_regs.h"
+#include "hal/mcu/mcu_tick.h"
 
 /*
  * The CLINT (SiFive core-local interruptor, ACLINT MTIMER in QEMU) has a free-running 64-bit

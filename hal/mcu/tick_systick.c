@@ -1,8 +1,8 @@
 /* tick_systick.c - the control tick on Cortex-M: SysTick from the core clock, interrupt per period, the counted-down part of the period */
 /* SPDX-License-Identifier: MIT */
-#include "mcu_board.h"
-#include "mcu_regs.h"
-#include "mcu_tick.h"
+#include "hal/mcu/mcu_board.h"
+#include "hal/mcu/mcu_regs.h"
+#include "hal/mcu/mcu_tick.h"
 
 void SysTick_Handler(void); /* vector table, startup.c */
 

@@ -1,6 +1,6 @@
 /* hal_null.c - the null backend: every hal.h function exists and returns HAL_ERR_UNSUPPORTED */
 /* SPDX-License-Identifier: MIT */
-#include "hal.h"
+#include "hal/hal.h"
 
 /* Linking a program against this file proves it uses nothing beyond hal.h; it is also
  * compiled in the no-float check (no floating point anywhere in this file). */

@@ -1,9 +1,9 @@
 /* hal_sim.c - lockstep simulator backend of hal.h: the plant advances only in hal_wait_next_tick */
 /* SPDX-License-Identifier: MIT */
-#include "hal_sim.h"
+#include "hal/sim/hal_sim.h"
 
-#include "can_config.h"
-#include "hal_sim_wire.h"
+#include "hal/can/can_config.h"
+#include "hal/sim/hal_sim_wire.h"
 
 #include <errno.h>
 #include <math.h>

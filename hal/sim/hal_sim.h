@@ -6,9 +6,9 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "hal.h"
-#include "hal_sim_wire.h"
-#include "plant.h"
+#include "hal/hal.h"
+#include "hal/sim/hal_sim_wire.h"
+#include "host_sim/world/plant.h"
 
 /*
  * Only host programs and tests use this header; firmware sees hal.h alone.
@@ -86,7 +86,7 @@ typedef struct {
                                     late. Needs tick_sync FREE (the wire is lockstep with whole
                                     ticks), no sensor noise or quantisation of hal_sim's own (the
                                     frames quantise) and no sensor or drive fault injection */
-    int wire_dir[2];             /* can_wire: how drive A, B is mounted (firmware/can_config.h, */
+    int wire_dir[2];             /* can_wire: how drive A, B is mounted (hal/can/can_config.h, */
     double wire_zero_rad[2];     /* default CAN_CFG_DIR_*, CAN_CFG_ZERO_*): +1 or -1; |zero| < pi;
                                     the host's policy and the simulated drives both get it */
 } hal_sim_config_t;

@@ -1,6 +1,6 @@
 /* hal_sim_wire.c - the in-process CAN transport: hal_socketcan's policy, two in-memory queues, the far side of can_mem.h */
 /* SPDX-License-Identifier: MIT */
-#include "hal_sim_wire.h"
+#include "hal/sim/hal_sim_wire.h"
 
 #include <math.h>
 #include <string.h>

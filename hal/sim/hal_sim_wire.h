@@ -6,10 +6,10 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "can_mem.h"
-#include "can_policy.h"
-#include "hal.h"
-#include "plant.h"
+#include "host_sim/world/can_mem.h"
+#include "hal/can/can_policy.h"
+#include "hal/hal.h"
+#include "host_sim/world/plant.h"
 
 /*
  * The host side is hal/socketcan's in lockstep (the same can_policy: enable sequence

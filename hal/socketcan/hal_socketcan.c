@@ -1,6 +1,6 @@
 /* hal_socketcan.c - the hal.h backend over SocketCAN CAN_RAW: drain, compute, send; fault policy in can_policy.c */
 /* SPDX-License-Identifier: MIT */
-#include "hal_socketcan.h"
+#include "hal/socketcan/hal_socketcan.h"
 
 #include <errno.h>
 #include <net/if.h>
@@ -16,8 +16,8 @@
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
 
-#include "can_config.h"
-#include "hal.h"
+#include "hal/can/can_config.h"
+#include "hal/hal.h"
 
 static hal_socketcan_config_t g_cfg = {.ifname = "vcan0", .lockstep = false, .lockstep_timeout_ms = 200};
 static int g_fd = -1;

@@ -6,7 +6,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "can_policy.h"
+#include "hal/can/can_policy.h"
 
 typedef struct {
     const char *ifname;           /* e.g. "vcan0", "can0" */

@@ -4,9 +4,9 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "../../firmware/can_policy.h"
-#include "../../host_sim/drive.h"
-#include "can_config.h"
+#include "hal/can/can_policy.h"
+#include "host_sim/world/drive.h"
+#include "hal/can/can_config.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -1,12 +1,12 @@
 /* fuzz_csvread.c - libFuzzer: the CSV log reader (csvr_open, csvr_next, csvr_col, csvr_num, csvr_text) against a line model */
 /* SPDX-License-Identifier: MIT */
-#include "fuzz_util.h"
+#include "tests/fuzz/fuzz_util.h"
 
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
 
-#include "../../host_sim/csvread.h"
+#include "host_sim/csvread.h"
 
 /*
  * Input: the bytes of a CSV log file. The reader is checked line by line against a model

@@ -1,11 +1,11 @@
 /* fuzz_gait.c - libFuzzer: the gait-file parser (gait_parse, gait_read), its writer's round trip and gait_to_fx */
 /* SPDX-License-Identifier: MIT */
-#include "fuzz_util.h"
+#include "tests/fuzz/fuzz_util.h"
 
 #include <ctype.h>
 #include <math.h>
 
-#include "../../host_sim/gait_io.h"
+#include "host_sim/gait_io.h"
 
 /*
  * Input: the bytes of a gait file. Invariants:

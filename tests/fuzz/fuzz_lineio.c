@@ -1,12 +1,12 @@
 /* fuzz_lineio.c - libFuzzer: biped-model's line parser (lineio_parse, lineio_next over a stream, lineio_print round trip) */
 /* SPDX-License-Identifier: MIT */
-#include "fuzz_util.h"
+#include "tests/fuzz/fuzz_util.h"
 
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
 
-#include "../../host_sim/lineio.h"
+#include "host_sim/lineio.h"
 
 /*
  * Input: the bytes of a biped-model input stream, read twice with lineio_next and each line

@@ -1,14 +1,14 @@
 /* fuzz_optval.c - libFuzzer: the biped-* option values (every function of optval.h) on arbitrary strings */
 /* SPDX-License-Identifier: MIT */
-#include "fuzz_util.h"
+#include "tests/fuzz/fuzz_util.h"
 
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <setjmp.h>
 
-#include "../../host_sim/lineio.h"
-#include "../../host_sim/optval.h"
+#include "host_sim/lineio.h"
+#include "host_sim/optval.h"
 
 /*
  * Input: VAL, or VAL NUL A NUL B (the two words of optval_choice; else a few fixed pairs).

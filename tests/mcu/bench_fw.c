@@ -2,12 +2,12 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "bench_mark.h"
-#include "fw.h"
-#include "gaits.h"
-#include "pil_fw_replay.h"
-#include "pil_vectors.h"
-#include "semihost.h"
+#include "tests/mcu/bench_mark.h"
+#include "firmware/fw.h"
+#include "firmware/gaits.h"
+#include "host_sim/pil_fw_replay.h"
+#include "host_sim/pil_vectors.h"
+#include "hal/mcu/semihost.h"
 
 /*
  * Window 0 is empty (marker overhead, subtracted by tests/mcu/bench.sh); window k+1 is

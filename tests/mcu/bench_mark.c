@@ -1,6 +1,6 @@
 /* bench_mark.c - bench_begin()/bench_end(): empty marker functions for the instruction-counting plugin */
 /* SPDX-License-Identifier: MIT */
-#include "bench_mark.h"
+#include "tests/mcu/bench_mark.h"
 
 __attribute__((noinline, noipa)) void bench_begin(void)
 {

@@ -2,9 +2,9 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "bench_mark.h"
-#include "model_fx.h"
-#include "semihost.h"
+#include "tests/mcu/bench_mark.h"
+#include "model/model_fx.h"
+#include "hal/mcu/semihost.h"
 
 /* Window 0 is empty (the marker overhead, subtracted by tests/mcu/bench.sh); windows 1..N
  * each hold one model_fx_qddot call on a state in the walking range (stance leg, swing leg,

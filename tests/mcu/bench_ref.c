@@ -2,9 +2,9 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "bench_mark.h"
-#include "ref_ctl.h"
-#include "semihost.h"
+#include "tests/mcu/bench_mark.h"
+#include "host_sim/ref_ctl.h"
+#include "hal/mcu/semihost.h"
 
 /*
  * The same control step as fw_step's law (HZD, PD 100/20, saturation at 65 N m) in ref_real_t:

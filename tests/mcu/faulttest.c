@@ -1,6 +1,6 @@
 /* faulttest.c - MCU image that faults on purpose: the fault handler must report it and exit 100 + exception number (mcause on RISC-V) */
 /* SPDX-License-Identifier: MIT */
-#include "semihost.h"
+#include "hal/mcu/semihost.h"
 
 int main(void)
 {

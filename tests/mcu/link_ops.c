@@ -2,15 +2,15 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "app_loop.h"
-#include "can_config.h"
-#include "can_imu.h"
-#include "fw.h"
-#include "gaits.h"
-#include "hal_mcu.h"
-#include "mcu_can.h"
-#include "mcu_link.h"
-#include "semihost.h"
+#include "firmware/app/app_loop.h"
+#include "hal/can/can_config.h"
+#include "hal/can/can_imu.h"
+#include "firmware/fw.h"
+#include "firmware/gaits.h"
+#include "hal/mcu/hal_mcu.h"
+#include "hal/mcu/mcu_can.h"
+#include "hal/mcu/mcu_link.h"
+#include "hal/mcu/semihost.h"
 
 /*
  * The transport is a pair of drive stand-ins and the torso node, scripted per tick: every

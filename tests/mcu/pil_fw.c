@@ -2,12 +2,12 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "fw.h"
-#include "gaits.h"
-#include "hal_mcu.h"
-#include "pil_fw_replay.h"
-#include "pil_vectors.h"
-#include "semihost.h"
+#include "firmware/fw.h"
+#include "firmware/gaits.h"
+#include "hal/mcu/hal_mcu.h"
+#include "host_sim/pil_fw_replay.h"
+#include "host_sim/pil_vectors.h"
+#include "hal/mcu/semihost.h"
 
 /*
  * The trace (build/mcu/gen/pil_fw_vec.c, biped-pilgen fw) holds per tick the sensors and

@@ -2,15 +2,15 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "app_loop.h"
-#include "can_config.h"
-#include "fw.h"
-#include "gaits.h"
-#include "hal_mcu.h"
-#include "mcu_can.h"
-#include "mcu_link.h"
-#include "pil_link_vec.h"
-#include "semihost.h"
+#include "firmware/app/app_loop.h"
+#include "hal/can/can_config.h"
+#include "firmware/fw.h"
+#include "firmware/gaits.h"
+#include "hal/mcu/hal_mcu.h"
+#include "hal/mcu/mcu_can.h"
+#include "hal/mcu/mcu_link.h"
+#include "host_sim/pil_link_vec.h"
+#include "hal/mcu/semihost.h"
 
 /*
  * The whole control loop runs as on the chip: SysTick ticks, hal_wait_next_tick (the link's

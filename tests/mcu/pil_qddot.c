@@ -2,9 +2,9 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "model_fx.h"
-#include "pil_vectors.h"
-#include "semihost.h"
+#include "model/model_fx.h"
+#include "host_sim/pil_vectors.h"
+#include "hal/mcu/semihost.h"
 
 #define PIL_MAX_REPORTS 5u
 

@@ -2,10 +2,10 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "fx_mulh.h"
-#include "hal_mcu.h"
-#include "mcu_regs.h"
-#include "semihost.h"
+#include "model/fx_mulh.h"
+#include "hal/mcu/hal_mcu.h"
+#include "hal/mcu/mcu_regs.h"
+#include "hal/mcu/semihost.h"
 
 /* Reset_Handler must have copied this from flash and zeroed that. */
 static volatile uint32_t s_data_word = 0xC0FFEE11u;

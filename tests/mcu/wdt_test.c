@@ -2,8 +2,8 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "hal_mcu.h"
-#include "semihost.h"
+#include "hal/mcu/hal_mcu.h"
+#include "hal/mcu/semihost.h"
 
 /*
  * hal_init at 1 kHz, the watchdog at WDT_TEST_TIMEOUT_US; 30 ticks through hal_wait_next_tick

@@ -6,8 +6,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "../model/fx.h"
-#include "can_proto.h"
+#include "model/fx.h"
+#include "hal/can/can_proto.h"
 
 /*
  * ID CAN_CFG_ID_IMU (0x080), DLC 8, sent once per control tick (docs/can.md):

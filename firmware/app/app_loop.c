@@ -1,10 +1,10 @@
 /* app_loop.c - the chip's control loop step: fw_run's tick plus the operator's commands from the drive link (link_can.c) */
 /* SPDX-License-Identifier: MIT */
-#include "app_loop.h"
+#include "firmware/app/app_loop.h"
 
-#include "can_config.h"
-#include "hal_mcu.h"
-#include "mcu_link.h"
+#include "hal/can/can_config.h"
+#include "hal/mcu/hal_mcu.h"
+#include "hal/mcu/mcu_link.h"
 
 static uint32_t s_applied, s_refused;
 

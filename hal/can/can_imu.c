@@ -1,8 +1,8 @@
 /* can_imu.c - the torso IMU frame: int24 pitch and rate, counter, CRC-8/SAE-J1850 */
 /* SPDX-License-Identifier: MIT */
-#include "can_imu.h"
+#include "hal/can/can_imu.h"
 
-#include "can_config.h"
+#include "hal/can/can_config.h"
 
 uint8_t can_imu_crc8(const uint8_t *bytes, unsigned n)
 {

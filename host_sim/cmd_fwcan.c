@@ -1,4 +1,4 @@
-/* main_fwcan.c - biped-fwcan: the firmware (or a test controller) on the SocketCAN backend hal/socketcan */
+/* cmd_fwcan.c - biped-fwcan: the firmware (or a test controller) on the SocketCAN backend hal/socketcan */
 /* SPDX-License-Identifier: MIT */
 #include <errno.h>
 #include <limits.h>
@@ -9,14 +9,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fw.h"
-#include "fw_supervisor.h"
-#include "can_config.h"
-#include "gaits.h"
-#include "hal.h"
-#include "hal_socketcan.h"
-#include "lineio.h"
-#include "outcheck.h"
+#include "firmware/fw.h"
+#include "firmware/fw_supervisor.h"
+#include "hal/can/can_config.h"
+#include "firmware/gaits.h"
+#include "hal/hal.h"
+#include "hal/socketcan/hal_socketcan.h"
+#include "host_sim/lineio.h"
+#include "host_sim/outcheck.h"
 
 static const char USAGE[] =
     "usage: biped-fwcan [options]\n"

@@ -1,11 +1,11 @@
-/* pil_fw_replay.h - unpack one recorded fw_step tick (tests/mcu/pil_vectors.h) into the hal_sensors_t the firmware read, and apply its operator command */
+/* pil_fw_replay.h - unpack one recorded fw_step tick (host_sim/pil_vectors.h) into the hal_sensors_t the firmware read, and apply its operator command */
 /* SPDX-License-Identifier: MIT */
 #ifndef PIL_FW_REPLAY_H
 #define PIL_FW_REPLAY_H
 
-#include "../../firmware/fw.h"
-#include "../../hal/hal.h"
-#include "pil_vectors.h"
+#include "firmware/fw.h"
+#include "hal/hal.h"
+#include "host_sim/pil_vectors.h"
 
 /* The inverse of biped-pilgen's packing (host_sim/pil_fw.c checks the round trip on the host). */
 static inline void pil_fw_unpack(const pil_fw_vec_t *v, hal_sensors_t *sn)

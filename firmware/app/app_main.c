@@ -2,11 +2,11 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "app_loop.h"
-#include "fw.h"
-#include "gaits.h"
-#include "hal_mcu.h"
-#include "semihost.h"
+#include "firmware/app/app_loop.h"
+#include "firmware/fw.h"
+#include "firmware/gaits.h"
+#include "hal/mcu/hal_mcu.h"
+#include "hal/mcu/semihost.h"
 
 /*
  * On the chip (m4f-hw) this is the whole firmware: the loop runs forever, one fw_tick per

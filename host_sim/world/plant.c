@@ -1,6 +1,6 @@
 /* plant.c - the host-simulator plant: RK4 / Dormand-Prince swing phase, located impacts, grazes, falls */
 /* SPDX-License-Identifier: MIT */
-#include "plant.h"
+#include "host_sim/world/plant.h"
 
 #include <math.h>
 #include <stdio.h>

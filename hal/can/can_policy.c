@@ -1,8 +1,8 @@
 /* can_policy.c - validation, newest reply per drive, stale/degrade/safe fault policy (pure, unit-tested) */
 /* SPDX-License-Identifier: MIT */
-#include "can_policy.h"
+#include "hal/can/can_policy.h"
 
-#include "can_config.h"
+#include "hal/can/can_config.h"
 
 void can_policy_config_default(can_policy_config_t *cfg)
 {

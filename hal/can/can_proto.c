@@ -1,8 +1,8 @@
 /* can_proto.c - the motor-drive CAN protocol: eq S1/S2 scaling, packing, special frames, validation */
 /* SPDX-License-Identifier: MIT */
-#include "can_proto.h"
+#include "hal/can/can_proto.h"
 
-#include "can_config.h"
+#include "hal/can/can_config.h"
 
 #define BITS_P 16u
 #define BITS_V 12u

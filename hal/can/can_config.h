@@ -4,7 +4,7 @@
 #define CAN_CONFIG_H
 
 /*
- * One place for everything the host (hal/socketcan) and the drives (host_sim/drive.c,
+ * One place for everything the host (hal/socketcan) and the drives (host_sim/world/drive.c,
  * or a real drive's own configuration) must agree on. docs/can.md has the frame table.
  *
  * Wire ranges (the drive protocol's per-drive configuration, docs/can.md):
@@ -34,7 +34,7 @@
 #define CAN_CFG_ID_MASTER 0x000u   /* replies, drive -> host (b0 names the drive) */
 #define CAN_CFG_ID_DRIVE_A 0x001u  /* left hip, HAL_LEG_A */
 #define CAN_CFG_ID_DRIVE_B 0x002u  /* right hip, HAL_LEG_B */
-#define CAN_CFG_ID_IMU 0x080u      /* torso IMU, firmware/can_imu.h (outside the drive range) */
+#define CAN_CFG_ID_IMU 0x080u      /* torso IMU, hal/can/can_imu.h (outside the drive range) */
 /* Operator commands to the MCU image (hal/mcu/link_can.c): DLC 2, data {code, code ^ 0xFF}, code
  * CAN_CFG_OP_WALK / _STOP / _REENABLE (FW_CMD_* + 1: an all-zero frame means nothing). */
 #define CAN_CFG_ID_OPERATOR 0x100u
@@ -54,11 +54,11 @@
 #define CAN_CFG_ZERO_A_URAD 0
 #define CAN_CFG_ZERO_B_URAD 0
 
-/* Control period and the fault policy's limits (firmware/can_policy.h). */
+/* Control period and the fault policy's limits (hal/can/can_policy.h). */
 #define CAN_CFG_TICK_US 1000u
 #define CAN_CFG_STALE_DEGRADE_TICKS 3u   /* misses in a row -> degrade (zero torque) */
 #define CAN_CFG_SAFE_AFTER_US 20000u     /* no reply for this long -> safe state */
-/* Drive side: no valid command for this long -> limp (host_sim/drive.h). */
+/* Drive side: no valid command for this long -> limp (host_sim/world/drive.h). */
 #define CAN_CFG_DRIVE_TIMEOUT_US 25000u
 
 #if CAN_CFG_ID_DRIVE_A == 0 || CAN_CFG_ID_DRIVE_A > 0x7F || CAN_CFG_ID_DRIVE_B == 0 || CAN_CFG_ID_DRIVE_B > 0x7F

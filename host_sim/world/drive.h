@@ -6,11 +6,11 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "can_proto.h"
+#include "hal/can/can_proto.h"
 
 /*
  * The one drive model every transport uses (SocketCAN in biped-drives, the in-memory
- * queue of host_sim/can_mem.h, the unit tests). It reproduces what the protocol says a
+ * queue of host_sim/world/can_mem.h, the unit tests). It reproduces what the protocol says a
  * real drive does (docs/can.md):
  *  - exactly one reply per accepted frame (a standard-ID frame with our ID and DLC 8),
  *    built from the state BEFORE the frame is acted on; special frames are answered

@@ -1,11 +1,11 @@
 /* drive.c - the motor-drive model: state machine, one reply per frame, torque law, timeout, faults, temperature */
 /* SPDX-License-Identifier: MIT */
-#include "drive.h"
+#include "host_sim/world/drive.h"
 
 #include <math.h>
 #include <string.h>
 
-#include "can_config.h"
+#include "hal/can/can_config.h"
 
 void drive_config_default(drive_config_t *cfg, uint8_t id)
 {

@@ -5,12 +5,12 @@
 
 #include <stdint.h>
 
-#include "fw.h"
+#include "firmware/fw.h"
 
 /*
- * One pass of the loop the chip runs (hal/mcu/app_main.c, and tests/mcu/pil_link.c, which
+ * One pass of the loop the chip runs (firmware/app/app_main.c, and tests/mcu/pil_link.c, which
  * replays a recorded bus through it): fw_loop_once (hal_wait_next_tick, fw_tick), then the newest
- * operator command the link received (CAN ID CAN_CFG_ID_OPERATOR, firmware/can_config.h):
+ * operator command the link received (CAN ID CAN_CFG_ID_OPERATOR, hal/can/can_config.h):
  * WALK and STOP go to fw_command; REENABLE clears the link's SAFE latch and then the
  * firmware's FAULT latch. A command the firmware's state does not take (WALK while INIT, say)
  * is refused and counted, not queued: the operator sends it again.

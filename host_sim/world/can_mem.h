@@ -6,9 +6,9 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "can_proto.h"
-#include "drive.h"
-#include "plant.h"
+#include "hal/can/can_proto.h"
+#include "host_sim/world/drive.h"
+#include "host_sim/world/plant.h"
 
 /*
  * A FIFO of frames with a fixed capacity (no allocation). A push into a full queue
@@ -59,7 +59,7 @@ typedef struct {
     uint8_t imu_counter;
     double contact_threshold_m;
     uint32_t n_imu;
-    /* mounting (firmware/can_config.h): drive i measures dir (phi_i - zero) and puts
+    /* mounting (hal/can/can_config.h): drive i measures dir (phi_i - zero) and puts
      * dir t_drive on the joint */
     int dir[2];
     double zero_rad[2];

@@ -6,7 +6,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "../model/fx.h"
+#include "model/fx.h"
 
 /*
  * Classical CAN 2.0A, 8-byte frames (docs/can.md, "The drive protocol"). Pure: no OS,
@@ -47,7 +47,7 @@ typedef struct {
     q9_22_t t_min_nm, t_max_nm;
 } can_ranges_t;
 
-/* This robot's ranges (firmware/can_config.h), one per joint (HAL_LEG_A, HAL_LEG_B). */
+/* This robot's ranges (hal/can/can_config.h), one per joint (HAL_LEG_A, HAL_LEG_B). */
 extern const can_ranges_t CAN_PROTO_JOINT_RANGES[2];
 
 /* A command in physical units. Pure torque control: kp = kd = 0. */
@@ -87,7 +87,7 @@ typedef struct {
 #define CAN_FAULT_OVERCURRENT 2u /* phase current over the limit */
 #define CAN_FAULT_VOLTAGE 3u     /* bus voltage out of range */
 #define CAN_FAULT_ENCODER 4u     /* position sensor lost */
-#define CAN_FAULT_TIMEOUT 5u     /* command timeout, latched variant (host_sim/drive.h) */
+#define CAN_FAULT_TIMEOUT 5u     /* command timeout, latched variant (host_sim/world/drive.h) */
 
 /* The special frames: FF FF FF FF FF FF FF FC/FD/FE. */
 typedef enum {

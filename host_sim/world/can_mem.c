@@ -1,12 +1,12 @@
 /* can_mem.c - the in-process CAN frame queue and the through-the-wire helpers */
 /* SPDX-License-Identifier: MIT */
-#include "can_mem.h"
+#include "host_sim/world/can_mem.h"
 
 #include <math.h>
 #include <string.h>
 
-#include "can_config.h"
-#include "can_imu.h"
+#include "hal/can/can_config.h"
+#include "hal/can/can_imu.h"
 
 void can_mem_init(can_mem_queue_t *q)
 {

@@ -6,7 +6,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "model.h"
+#include "model/model.h"
 
 /*
  * The plant holds the walker's state in the model's labels (q = (theta1 stance,

@@ -5,7 +5,7 @@
 
 #include <stdint.h>
 
-#include "../../model/fx.h"
+#include "model/fx.h"
 
 /*
  * biped-pilgen (host_sim/cmd_pilgen.c) runs the control code built for x86-64 and writes its

@@ -1,4 +1,4 @@
-/* can_policy.h - the SocketCAN backend's pure logic: frame validation, newest reply per drive, the fault policy */
+/* can_policy.h - the drive link's pure logic every CAN backend runs (hal/socketcan, hal/mcu, hal/sim's wire): frame validation, newest reply per drive, the fault policy */
 /* SPDX-License-Identifier: MIT */
 #ifndef CAN_POLICY_H
 #define CAN_POLICY_H
@@ -6,9 +6,9 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "../hal/hal.h"
-#include "can_imu.h"
-#include "can_proto.h"
+#include "hal/hal.h"
+#include "hal/can/can_imu.h"
+#include "hal/can/can_proto.h"
 
 /*
  * No OS calls: hal_socketcan.c feeds it frames and time, tests drive it directly.
@@ -46,7 +46,7 @@ typedef enum { CAN_POLICY_TX_ZERO = 0, CAN_POLICY_TX_ENTER = 1, CAN_POLICY_TX_TO
 
 typedef struct {
     uint8_t drive_id[CAN_POLICY_NDRIVES];
-    /* mounting (firmware/can_config.h): phi = dir p_drive + zero, joint torque = dir t_drive */
+    /* mounting (hal/can/can_config.h): phi = dir p_drive + zero, joint torque = dir t_drive */
     int8_t dir[CAN_POLICY_NDRIVES];             /* +1 or -1 */
     q2_29_t zero_rad[CAN_POLICY_NDRIVES];       /* |zero| < pi */
     uint32_t master_id;
