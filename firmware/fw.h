@@ -110,6 +110,8 @@ typedef struct {
     uint32_t stale_limit_us; /* stale_limit_ticks * tick_us, saturated at UINT32_MAX */
     uint32_t step_limit_us;  /* floor(3 tick_us / 2): a longer time stamp step is a deadline miss */
     int64_t swap_theta1_min; /* the least theta1 with phase >= swap_phase_min (fw_est_swap_theta1_min) */
+    uint32_t cmds_applied;   /* operator commands (hal_take_command) fw_command took */
+    uint32_t cmds_refused;   /* and refused (not valid in the state then: not queued, sent again) */
 } fw_t;
 
 /* The defaults listed in fw_config_t. */
@@ -190,10 +192,15 @@ const char *fw_strerror(fw_err_t e);
  */
 fw_err_t fw_tick(fw_t *fw);
 
-/* One pass of the loop: hal_wait_next_tick, then fw_tick unless the wait said stop or
- * failed. HAL_ERR_TIMEOUT is a missed deadline (noted, a fault) and the tick still runs; on
- * another wait error the drives are turned off. Returns the wait's result. */
+/* One pass of the loop every program runs: hal_wait_next_tick, then fw_tick and the newest
+ * operator command (hal_take_command: WALK, STOP, REENABLE to fw_command; counted as applied or
+ * refused, fw_command_counts) unless the wait said stop or failed. HAL_ERR_TIMEOUT is a missed
+ * deadline (noted, a fault) and the tick still runs; on another wait error the drives are
+ * turned off. Returns the wait's result. */
 hal_err_t fw_loop_once(fw_t *fw);
+
+/* The operator commands fw_loop_once has passed to fw_command since fw_init: taken, refused. */
+void fw_command_counts(const fw_t *fw, uint32_t *applied, uint32_t *refused);
 
 /* Loop: fw_loop_once, forever. Returns FW_OK on HAL_ERR_STOP, FW_EHAL on another wait
  * error; the drives are off when it returns. hal_init() is the caller's. */

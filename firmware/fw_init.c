@@ -87,6 +87,8 @@ fw_err_t fw_init(fw_t *fw, const fw_config_t *cfg, const gait_fx_t *gait)
     fw->fault_reported = true; /* nothing to report */
     fw->drives_on = false;
     fw->sat_run_ticks = 0;
+    fw->cmds_applied = 0;
+    fw->cmds_refused = 0;
     /* the per-tick limits (fw_supervisor.h says why each gives the same decisions) */
     const uint64_t stale_us = (uint64_t)cfg->stale_limit_ticks * (uint64_t)cfg->tick_us;
     fw->stale_limit_us = stale_us > UINT32_MAX ? UINT32_MAX : (uint32_t)stale_us;

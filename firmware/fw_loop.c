@@ -1,4 +1,4 @@
-/* fw_loop.c - the HAL-facing side of the firmware: one timed tick and the loop around it */
+/* fw_loop.c - the HAL-facing side of the firmware: one timed tick, the operator's commands, the one loop around them */
 /* SPDX-License-Identifier: MIT */
 #include "firmware/fw.h"
 
@@ -32,6 +32,30 @@ fw_err_t fw_tick(fw_t *fw)
     return rc;
 }
 
+/* The operator's command: hal.h's code to fw_command's (REENABLE: the backend has cleared its
+ * own latches already), counted. */
+static void operator_command(fw_t *fw, hal_cmd_t c)
+{
+    fw_err_t e = FW_ECMD;
+    switch (c) {
+    case HAL_CMD_WALK: e = fw_command(fw, FW_CMD_WALK); break;
+    case HAL_CMD_STOP: e = fw_command(fw, FW_CMD_STOP); break;
+    case HAL_CMD_REENABLE: e = fw_command(fw, FW_CMD_REENABLE); break;
+    case HAL_CMD_NONE: return;
+    }
+    if (e == FW_OK) {
+        if (fw->cmds_applied < UINT32_MAX) fw->cmds_applied++;
+    } else if (fw->cmds_refused < UINT32_MAX) {
+        fw->cmds_refused++;
+    }
+}
+
+void fw_command_counts(const fw_t *fw, uint32_t *applied, uint32_t *refused)
+{
+    *applied = fw->cmds_applied;
+    *refused = fw->cmds_refused;
+}
+
 hal_err_t fw_loop_once(fw_t *fw)
 {
     const hal_err_t e = hal_wait_next_tick();
@@ -44,6 +68,7 @@ hal_err_t fw_loop_once(fw_t *fw)
         return e;
     }
     (void)fw_tick(fw);
+    operator_command(fw, hal_take_command());
     return e;
 }
 

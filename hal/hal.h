@@ -1,4 +1,4 @@
-/* hal.h - the whole hardware contract between the firmware and a backend (sim, socketcan, mcu, null) */
+/* hal.h - the whole hardware contract between the firmware and a backend (sim, socketcan, mcu, null): time, sensors, torques, drives, faults, the operator's commands */
 /* SPDX-License-Identifier: MIT */
 #ifndef HAL_H
 #define HAL_H
@@ -57,6 +57,14 @@ typedef struct {
     uint32_t drive_fault[HAL_NLEGS]; /* 0 = none, else the drive's own fault code */
 } hal_sensors_t;
 
+/* The operator's commands (the values of the CAN operator frame's code, hal/can/can_config.h). */
+typedef enum {
+    HAL_CMD_NONE = 0,    /* nothing new */
+    HAL_CMD_WALK = 1,    /* IDLE -> WALK */
+    HAL_CMD_STOP = 2,    /* WALK -> IDLE */
+    HAL_CMD_REENABLE = 3 /* FAULT -> INIT; the backend has cleared its own latches first */
+} hal_cmd_t;
+
 /* Faults the firmware reports to the backend (logged by the sim, latched on the MCU). */
 typedef struct {
     uint32_t code;    /* firmware fault code (firmware/fw_fault.h) */
@@ -87,5 +95,13 @@ hal_err_t hal_drives_enable(bool enable);
 
 /* Tell the backend about a fault (it logs, records, may stop). Never blocks. */
 void hal_report_fault(const hal_fault_t *fault);
+
+/* The newest operator command the backend has received and not yet handed out, HAL_CMD_NONE
+ * when there is none (never blocks; a command is handed out once). Where commands come from is
+ * the backend's: the operator frame on the CAN bus (hal/socketcan, hal/mcu's CAN link), a
+ * schedule (hal/sim), none (hal/null, hal/mcu's snapshot link). Before it hands out
+ * HAL_CMD_REENABLE the backend clears its own safe state (a CAN link's SAFE latch), so the
+ * drives can be enabled again. fw_loop_once passes it to fw_command. */
+hal_cmd_t hal_take_command(void);
 
 #endif /* HAL_H */

@@ -1,4 +1,4 @@
-/* cmd_fwcan.c - biped-fwcan: the firmware (or a test controller) on the SocketCAN backend hal/socketcan */
+/* cmd_fwcan.c - biped-fwcan: the firmware's loop (or a test controller) on the SocketCAN backend hal/socketcan */
 /* SPDX-License-Identifier: MIT */
 #include <errno.h>
 #include <limits.h>
@@ -11,7 +11,6 @@
 
 #include "firmware/fw.h"
 #include "firmware/fw_supervisor.h"
-#include "hal/can/can_config.h"
 #include "firmware/gaits.h"
 #include "hal/hal.h"
 #include "hal/socketcan/hal_socketcan.h"
@@ -34,7 +33,8 @@ static const char USAGE[] =
     "  --lockstep-timeout-ms N  wall time to wait for a tick's frames (default 200)\n"
     "  --ticks N              run N ticks (default 100; 0 = until SIGINT/SIGTERM)\n"
     "  --torque A,B           torques in N m (default 1.5,-1.5)\n"
-    "  --reenable-at T        at tick T: the explicit re-enable (firmware: and FW_CMD_REENABLE)\n"
+    "  --reenable-at T        at tick T: the explicit re-enable (firmware: the operator's re-enable,\n"
+    "                         as a frame 100#03FC taken after that tick)\n"
     "  --print                one line per tick on stdout\n"
     "  --verbose              policy transitions on stderr\n"
     "  Prints summary lines 'fwcan: key=value ...' on stdout at the end: the firmware's state,\n"
@@ -209,38 +209,27 @@ int main(int argc, char **argv)
     long safe_tick = -1, fault_tick = -1, k_run = 0;
     bool walked = false;
     walk_why_t ww = {.walk_tick = -1};
-    uint32_t op_applied = 0, op_refused = 0;
     for (long k = 0; (ticks == 0 || k < ticks) && !g_stop; k++, k_run = k) {
-        hal_err_t we = hal_wait_next_tick();
-        if (k == reenable_at) {
-            hal_socketcan_reenable();
-            if (fw) (void)fw_command(fw, FW_CMD_REENABLE), walked = false;
-            else (void)hal_drives_enable(true);
-        }
         hal_sensors_t s;
         hal_err_t w = HAL_OK;
         if (fw) {
-            if (we == HAL_ERR_TIMEOUT) fw_notify_missed_tick(fw);
-            (void)fw_tick(fw);
+            if (k == reenable_at) hal_socketcan_queue_command(HAL_CMD_REENABLE), walked = false;
+            uint32_t a0 = 0, r0 = 0, a1 = 0, r1 = 0;
+            fw_command_counts(fw, &a0, &r0);
+            (void)fw_loop_once(fw); /* the wait, fw_tick, the operator's command (hal_take_command) */
+            fw_command_counts(fw, &a1, &r1);
             fw_telemetry_t tel;
             fw_get_telemetry(fw, &tel);
             if (tel.state == FW_STATE_INIT) note_init(&ww, fw);
             if (tel.state == FW_STATE_IDLE && !walked && walk_at >= 0 && k >= walk_at)
                 walked = fw_command(fw, FW_CMD_WALK) == FW_OK;
-            uint8_t op;
-            if (hal_socketcan_take_command(&op)) { /* the operator's command, as the MCU image's app_loop */
-                fw_err_t oe = FW_ECMD;
-                if (op == CAN_CFG_OP_WALK) oe = fw_command(fw, FW_CMD_WALK);
-                else if (op == CAN_CFG_OP_STOP) oe = fw_command(fw, FW_CMD_STOP);
-                else if (op == CAN_CFG_OP_REENABLE) hal_socketcan_reenable(), oe = fw_command(fw, FW_CMD_REENABLE);
-                if (oe == FW_OK) op_applied++;
-                else op_refused++;
-                fw_get_telemetry(fw, &tel);
-            }
+            if (a1 + r1 != a0 + r0) fw_get_telemetry(fw, &tel); /* an operator command came: its state */
             if (tel.state == FW_STATE_WALK && ww.walk_tick < 0) ww.walk_tick = k;
             if (tel.state == FW_STATE_FAULT && fault_tick < 0) fault_tick = k;
             if (tel.state != FW_STATE_FAULT) fault_tick = -1;
         } else {
+            (void)hal_wait_next_tick();
+            if (k == reenable_at) hal_socketcan_reenable(), (void)hal_drives_enable(true);
             w = hal_write_torques(t_nm);
         }
         hal_read_sensors(&s);
@@ -267,8 +256,9 @@ int main(int argc, char **argv)
     if (fw) {
         fw_telemetry_t tel;
         fw_get_telemetry(fw, &tel);
-        uint32_t opf = 0, opb = 0;
+        uint32_t opf = 0, opb = 0, op_applied = 0, op_refused = 0;
         hal_socketcan_operator_counts(&opf, &opb);
+        fw_command_counts(fw, &op_applied, &op_refused);
         printf("fwcan: fw_state=%s fw_fault=%s fw_fault_tick=%ld steps=%u op_frames=%u op_bad=%u op_applied=%u "
                "op_refused=%u\n",
                fw_state_name(tel.state), fw_fault_name(tel.last_fault_code), fault_tick, (unsigned)tel.stance_swaps,

@@ -11,10 +11,10 @@
 #include "host_sim/pil_link_vec.h"
 
 /*
- * The loop is sim_walk's with the wire (biped-sim --wire can): hal_wait_next_tick (the wire's
- * exchange: poll if nothing was sent, the drives and the IMU node answer from the plant, the
- * host side drains and ends its tick), fw_tick (sensors through the policy, torque commands
- * out), FW_CMD_WALK once the firmware is IDLE. The tap (hal_sim_wire_set_tap) sees every
+ * The loop is sim_walk's with the wire (biped-sim --wire can), fw_loop_once: hal_wait_next_tick
+ * (the wire's exchange: poll if nothing was sent, the drives and the IMU node answer from the
+ * plant, the host side drains and ends its tick), fw_tick (sensors through the policy, torque
+ * commands out); then FW_CMD_WALK once the firmware is IDLE. The tap (hal_sim_wire_set_tap) sees every
  * frame the host side sends and takes in; a frame is tagged with the number of drains done
  * before it. The frames per run are bounded: 5 a tick on the wire (two commands, two
  * replies, one IMU frame), PIL_LINK_FRAMES_PER_TICK allowed.
@@ -23,7 +23,7 @@
 #define PIL_LINK_MAX_FRAMES (PIL_LINK_MAX_TICKS * PIL_LINK_FRAMES_PER_TICK)
 
 static pil_link_frame_t g_frames[PIL_LINK_MAX_FRAMES];
-static uint32_t g_n, g_drains;
+static uint32_t g_n;
 static int g_overflow;
 static fw_t g_fw;
 
@@ -36,7 +36,7 @@ static void tap(void *ctx, bool rx, const can_frame8_t *f)
     }
     pil_link_frame_t *r = &g_frames[g_n++];
     memset(r, 0, sizeof *r);
-    r->drain = g_drains | (rx ? PIL_LINK_RX : 0u);
+    r->drain = (uint32_t)hal_sim_waits() | (rx ? PIL_LINK_RX : 0u); /* the drains done before it */
     r->id = (uint16_t)(f->id & 0x7FFu);
     r->dlc = f->dlc;
     memcpy(r->data, f->data, sizeof r->data);
@@ -59,23 +59,20 @@ int pil_link_write(FILE *f, uint32_t ticks, long corrupt)
         fprintf(stderr, "biped-pilgen: link: fw_init: %s\n", fw_strerror(e));
         return 1;
     }
-    g_n = g_drains = 0u;
+    g_n = 0u;
     g_overflow = 0;
     hal_sim_wire_set_tap(tap, NULL);
     uint32_t n = 0, walk_drain = UINT32_MAX, walk_ticks = 0;
     for (; n < ticks; n++) {
-        const hal_err_t w = hal_wait_next_tick();
+        const hal_err_t w = fw_loop_once(&g_fw);
         if (w != HAL_OK && w != HAL_ERR_TIMEOUT) break; /* the run ended (fall, stop) */
-        g_drains++;
-        if (w == HAL_ERR_TIMEOUT) fw_notify_missed_tick(&g_fw);
-        (void)fw_tick(&g_fw);
         walk_ticks += g_fw.tel.state == FW_STATE_WALK;
         if (walk_drain == UINT32_MAX && g_fw.tel.state == FW_STATE_IDLE) {
             if (fw_command(&g_fw, FW_CMD_WALK) != FW_OK) {
                 fprintf(stderr, "biped-pilgen: link: FW_CMD_WALK refused at tick %" PRIu32 "\n", n);
                 return 1;
             }
-            walk_drain = g_drains;
+            walk_drain = (uint32_t)hal_sim_waits();
         }
     }
     hal_sim_wire_set_tap(NULL, NULL);

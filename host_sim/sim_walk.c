@@ -86,19 +86,32 @@ static double wall_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void timed_tick(sim_walk_t *w)
+/* The wall-clock time of the firmware's part of a pass (fw_tick, the command), and the step
+ * at which a fault latched. */
+static void note_pass(sim_walk_t *w, bool was_fault, double dt)
 {
     fw_telemetry_t t;
-    fw_get_telemetry(&w->fw, &t);
-    const bool was_fault = t.state == FW_STATE_FAULT;
-    double t0 = wall_s();
-    (void)fw_tick(&w->fw);
-    double dt = wall_s() - t0;
     w->fw_wall_sum_s += dt;
     if (dt > w->fw_wall_max_s) w->fw_wall_max_s = dt;
     w->ticks++;
     fw_get_telemetry(&w->fw, &t);
     if (t.state == FW_STATE_FAULT && !was_fault) w->fault_step = plant_impact_count(hal_sim_plant()) + 1u;
+}
+
+static bool in_fault(const sim_walk_t *w)
+{
+    fw_telemetry_t t;
+    fw_get_telemetry(&w->fw, &t);
+    return t.state == FW_STATE_FAULT;
+}
+
+/* Tick 0 (no wait: the state at t = 0 is the start). */
+static void timed_tick(sim_walk_t *w)
+{
+    const bool was_fault = in_fault(w);
+    const double t0 = wall_s();
+    (void)fw_tick(&w->fw);
+    note_pass(w, was_fault, wall_s() - t0);
 }
 
 /* The firmware's model parameters from p: the host conversion, then fw_set_model_params.
@@ -181,14 +194,14 @@ int sim_walk_start(sim_walk_t *w, const sim_walk_cfg_t *cfg, char *err, size_t e
 
 int sim_walk_tick(sim_walk_t *w)
 {
-    hal_err_t e = hal_wait_next_tick();
-    if (e == HAL_ERR_TIMEOUT) fw_notify_missed_tick(&w->fw);
-    else if (e != HAL_OK) {
-        (void)hal_drives_enable(false);
-        w->fw.drives_on = false;
+    const bool was_fault = in_fault(w);
+    const double t0 = wall_s();
+    const hal_err_t e = fw_loop_once(&w->fw); /* on a wait error the drives are off */
+    if (e != HAL_OK && e != HAL_ERR_TIMEOUT) {
+        if (e == HAL_ERR_STOP) (void)hal_drives_enable(false); /* the run is over: drives off, as fw_run ends */
         return e == HAL_ERR_STOP ? 1 : -1;
     }
-    timed_tick(w);
+    note_pass(w, was_fault, wall_s() - t0 - hal_sim_wait_wall_s());
     if (w->cfg.sim.can_wire && !w->walk_cmd_ok) { /* as biped-fwcan: WALK once IDLE, from the next tick */
         fw_telemetry_t t;
         fw_get_telemetry(&w->fw, &t);

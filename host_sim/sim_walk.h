@@ -1,4 +1,4 @@
-/* sim_walk.h - the closed loop of biped-sim: the fixed-point firmware (fw_tick) on the lockstep sim HAL, start-up, injection */
+/* sim_walk.h - the closed loop of biped-sim: the fixed-point firmware (fw_loop_once) on the lockstep sim HAL, start-up, injection */
 /* SPDX-License-Identifier: MIT */
 #ifndef SIM_WALK_H
 #define SIM_WALK_H
@@ -17,9 +17,10 @@
  * INIT -> IDLE (first healthy sensor tick; the drives are enabled, zero torque, the
  * estimator picks the stance leg), then FW_CMD_WALK (IDLE -> WALK) and a second fw_tick
  * at the same time stamp computes the WALK torque, so the controller acts from t = 0.
- * Then each sim_walk_tick: hal_wait_next_tick (the plant integrates one period with the
- * torque held), fw_notify_missed_tick on HAL_ERR_TIMEOUT, fw_tick. After the run the
- * drives are disabled (as fw_run does).
+ * Then each sim_walk_tick is the firmware's one loop pass, fw_loop_once: hal_wait_next_tick
+ * (the plant integrates one period with the torque held), fw_notify_missed_tick on
+ * HAL_ERR_TIMEOUT, fw_tick, the operator command of hal/sim's schedule if one is due. After
+ * the run the drives are disabled (as fw_run does).
  * With sim.can_wire (biped-sim --wire can) the readings of tick k are the CAN replies of
  * tick k-1, so tick 0 has none: the firmware first runs at tick 1 (INIT -> IDLE, drives
  * enabled), FW_CMD_WALK follows that tick, and WALK acts from tick 2 -- the start-up of
@@ -61,7 +62,7 @@ typedef struct {
     uint32_t fault_step;      /* the step in which the firmware last entered FAULT (0: never): the
                                * plant's impacts then + 1, the table's numbering */
     uint64_t ticks;           /* fw_tick calls */
-    double fw_wall_sum_s, fw_wall_max_s; /* wall-clock time inside fw_tick */
+    double fw_wall_sum_s, fw_wall_max_s; /* wall-clock time of the firmware's part of each pass (fw_tick, the command; not the plant's wait) */
 } sim_walk_t;
 
 /* Defaults: hal_sim_config_default (contact rule, book-gait start), 1000 us,

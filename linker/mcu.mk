@@ -70,7 +70,7 @@ $(foreach v,$(MCU_VARIANTS),$(foreach f,can_policy can_proto can_imu,$(MCU_BUILD
 # and the set-up (firmware/ctl_prep.c, fw_init.c: at fw_init and on new model parameters only)
 $(foreach v,$(MCU_VARIANTS),$(foreach f,ctl_prep fw_init,$(MCU_BUILD)/$(v)/obj/firmware/$(f).o)): MCU_OBJ_CFLAGS := -Os
 # likewise the board bring-up and the bus driver under the link (once at reset / once a tick)
-$(foreach v,m4f m4f-hw,$(foreach f,board_stm32f405 bxcan can_bxcan link_can,$(MCU_BUILD)/$(v)/obj/hal/mcu/$(f).o) $(MCU_BUILD)/$(v)/obj/firmware/app/app_loop.o): MCU_OBJ_CFLAGS := -Os
+$(foreach v,m4f m4f-hw,$(foreach f,board_stm32f405 bxcan can_bxcan link_can,$(MCU_BUILD)/$(v)/obj/hal/mcu/$(f).o)): MCU_OBJ_CFLAGS := -Os
 MCU_LDFLAGS := -nostdlib -Wl,--gc-sections -Llinker -Wl,--fatal-warnings
 # the float/double twin (host_sim/ref_ctl.c) needs <math.h>'s prototypes; tests/mcu/twin_libm.c defines them
 MCU_TWIN_CFLAGS := $(MCU_CFLAGS) -Itests/mcu/include
@@ -88,10 +88,10 @@ HAVE_FW       := $(wildcard firmware/fw.h)
 # (link_none.c) unless an image names another; the chip's control image runs the CAN drive link
 # over bxCAN, pil_link the same link over a recorded bus (its transport is in the test)
 MCU_LINK_DEFAULT := hal/mcu/link_none.c
-MCU_LINK_m4f-hw_control := hal/mcu/link_can.c hal/mcu/can_bxcan.c firmware/app/app_loop.c
-MCU_LINK_pil_link := hal/mcu/link_can.c firmware/app/app_loop.c
-MCU_LINK_pil_link_bad := hal/mcu/link_can.c firmware/app/app_loop.c
-MCU_LINK_link_ops := hal/mcu/link_can.c firmware/app/app_loop.c
+MCU_LINK_m4f-hw_control := hal/mcu/link_can.c hal/mcu/can_bxcan.c
+MCU_LINK_pil_link := hal/mcu/link_can.c
+MCU_LINK_pil_link_bad := hal/mcu/link_can.c
+MCU_LINK_link_ops := hal/mcu/link_can.c
 mcu_link_srcs = $(or $(MCU_LINK_$(1)_$(2)),$(MCU_LINK_$(2)),$(MCU_LINK_DEFAULT))
 
 # images built for every emulated variant; the hardware variant gets the control image only
@@ -166,7 +166,7 @@ MCU_ELFS := $(foreach v,m4f m3,$(foreach i,$(MCU_IMAGES),$(MCU_BUILD)/$(v)/$(i).
 
 # rv32: the same sources (HAL, control path, PIL/selftest images; not bench_mark.c, GCC's noipa)
 # compile warning-free with clang for riscv32 too (compile only; the images are GCC's)
-MCU_RV_CLANG_SRCS := $(filter %.c,$(MCU_HAL_SRCS_rv32) $(MCU_BOARDSRC_rv32)) hal/mcu/link_none.c hal/mcu/link_can.c firmware/app/app_loop.c \
+MCU_RV_CLANG_SRCS := $(filter %.c,$(MCU_HAL_SRCS_rv32) $(MCU_BOARDSRC_rv32)) hal/mcu/link_none.c hal/mcu/link_can.c \
                      $(MCU_CTL_SRCS) firmware/app/app_main.c \
                      tests/mcu/selftest.c tests/mcu/faulttest.c $(if $(HAVE_MODEL_FX),tests/mcu/pil_qddot.c) $(if $(HAVE_FW),tests/mcu/pil_fw.c tests/mcu/pil_link.c tests/mcu/link_ops.c)
 MCU_RV_CLANG_OBJS := $(patsubst %.c,$(MCU_BUILD)/rv32/clang/%.o,$(MCU_RV_CLANG_SRCS))

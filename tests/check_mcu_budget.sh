@@ -62,8 +62,8 @@ for v in m4f m3; do
     if [ -f "$M/$v/bench_fw.elf" ]; then stack_check $v bench_fw fw_step; else stack_check $v bench_qddot model_fx_qddot; fi
     stack_check $v control fw_step fw_run
 done
-# the chip's image loops in app_loop_once (the drive link and the operator commands, app_loop.c)
-stack_check m4f-hw control fw_step app_loop_once
+# the chip's image runs the same loop, fw_run, over the CAN drive link (link_can.c: the operator's commands too)
+stack_check m4f-hw control fw_step fw_run
 
 # 4. goals for the M4F control image: RAM (data + bss + stack) <= 4 KiB, flash <= 16 KiB
 # (bss includes the 2 KiB stack region, linker/sections.ld). Both the emulated image and the

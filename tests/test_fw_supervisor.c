@@ -73,6 +73,8 @@ void hal_report_fault(const hal_fault_t *fault)
     hal.last_fault = *fault;
 }
 
+hal_cmd_t hal_take_command(void) { return HAL_CMD_NONE; }
+
 /* ---- helpers -------------------------------------------------------------------------- */
 static q2_29_t rad(double x) { return (q2_29_t)lround(x / P29); }
 static q5_26_t rps(double x) { return (q5_26_t)lround(x / P26); }

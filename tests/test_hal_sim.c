@@ -1,4 +1,4 @@
-/* test_hal_sim.c - the lockstep sim backend: time, sensor signs, leg swap, fault injection, reproducibility */
+/* test_hal_sim.c - the lockstep sim backend: time, sensor signs, leg swap, fault injection, reproducibility, the operator's schedule */
 /* SPDX-License-Identifier: MIT */
 #include <math.h>
 #include <setjmp.h>
@@ -9,6 +9,8 @@
 
 #include <cmocka.h>
 
+#include "firmware/fw.h"
+#include "firmware/gaits.h"
 #include "hal/hal.h"
 #include "hal/sim/hal_sim.h"
 
@@ -31,6 +33,42 @@ static void defaults(hal_sim_config_t *c)
     c->plant.hip_min_frac = 0.0; /* let the passive walker flop without ending the run */
     c->plant.torso_max_rad = PI;
     c->plant.fall_depth_m = 10.0;
+}
+
+/* The operator's schedule reaches the firmware through the one loop: fw_loop_once hands each
+ * due command (hal_take_command) to fw_command, after that tick's fw_tick: STOP while walking ->
+ * IDLE, REENABLE outside FAULT refused, WALK -> WALK again; a bad schedule entry is refused. */
+static void test_scheduled_commands_reach_the_firmware(void **st)
+{
+    (void)st;
+    hal_sim_config_t c;
+    hal_sim_config_default(&c);
+    assert_int_equal(hal_sim_configure(&c), HAL_OK);
+    assert_int_equal(hal_sim_schedule_command(20, HAL_CMD_STOP), HAL_OK);
+    assert_int_equal(hal_sim_schedule_command(30, HAL_CMD_REENABLE), HAL_OK);
+    assert_int_equal(hal_sim_schedule_command(40, HAL_CMD_WALK), HAL_OK);
+    assert_int_equal(hal_sim_schedule_command(39, HAL_CMD_STOP), HAL_ERR_ARG); /* before the previous one */
+    assert_int_equal(hal_sim_schedule_command(50, HAL_CMD_NONE), HAL_ERR_ARG);
+    assert_int_equal(hal_sim_schedule_command(50, (hal_cmd_t)4), HAL_ERR_ARG);
+    assert_int_equal(hal_init(1000), HAL_OK);
+    static fw_t fw;
+    const fw_config_t fc = fw_config_default();
+    assert_int_equal(fw_init(&fw, &fc, &GAIT_DEFAULT), FW_OK);
+    (void)fw_tick(&fw); /* tick 0: INIT -> IDLE */
+    assert_int_equal(fw_command(&fw, FW_CMD_WALK), FW_OK);
+    fw_telemetry_t t;
+    for (uint64_t k = 1; k <= 45; k++) {
+        assert_int_equal(fw_loop_once(&fw), HAL_OK);
+        assert_int_equal(hal_sim_tick(), k);
+        fw_get_telemetry(&fw, &t);
+        const fw_state_t want = k < 20 ? FW_STATE_WALK : k < 40 ? FW_STATE_IDLE : FW_STATE_WALK;
+        if (t.state != want) fail_msg("tick %u: state %s, want %s", (unsigned)k, fw_state_name(t.state), fw_state_name(want));
+    }
+    uint32_t applied = 0, refused = 0;
+    fw_command_counts(&fw, &applied, &refused);
+    assert_int_equal(applied, 2); /* STOP, WALK */
+    assert_int_equal(refused, 1); /* REENABLE: not in FAULT */
+    assert_int_equal(hal_take_command(), HAL_CMD_NONE); /* each handed out once */
 }
 
 static void test_time_advances_only_in_wait_next_tick(void **st)
@@ -273,6 +311,7 @@ int main(void)
         cmocka_unit_test(test_injected_faults_appear),
         cmocka_unit_test(test_run_stops_at_duration_and_steps),
         cmocka_unit_test(test_runs_are_bit_for_bit_reproducible),
+        cmocka_unit_test(test_scheduled_commands_reach_the_firmware),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

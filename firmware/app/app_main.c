@@ -2,7 +2,6 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "firmware/app/app_loop.h"
 #include "firmware/fw.h"
 #include "firmware/gaits.h"
 #include "hal/mcu/hal_mcu.h"
@@ -12,7 +11,8 @@
  * On the chip (m4f-hw) this is the whole firmware: the loop runs forever, one fw_tick per
  * SysTick interrupt (1 kHz), through the CAN drive link (link_can.c over bxCAN: commands to
  * the drives, their replies and the IMU frame as the sensors, the fault policy), and the
- * operator's commands over CAN (WALK, STOP, REENABLE; app_loop.c, docs/mcu.md). It walks only
+ * operator's commands over CAN (WALK, STOP, REENABLE: hal_take_command, which fw_loop_once
+ * dispatches; docs/mcu.md). It walks only
  * when told to: INIT until the sensors are valid, then IDLE (zero torque) until WALK. The
  * IWDG watchdog (HAL_MCU_WDT_TIMEOUT_US, 10 ms) resets the chip if the loop stops coming round;
  * it then starts again in INIT, and the drives' own 25 ms timeout is the backstop behind it.
@@ -78,10 +78,6 @@ int main(void)
     return report(e1, ec == FW_OK ? e2 : ec);
 #else
     hal_mcu_watchdog_start(HAL_MCU_WDT_TIMEOUT_US);
-    for (;;) { /* ends only on a HAL error; the drives are off by then */
-        const hal_err_t e = app_loop_once(&g_fw);
-        if (e != HAL_OK && e != HAL_ERR_TIMEOUT)
-            return 1;
-    }
+    return fw_run(&g_fw) == FW_OK ? 0 : 1; /* ends only on a HAL error; the drives are off by then */
 #endif
 }

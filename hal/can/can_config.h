@@ -3,6 +3,8 @@
 #ifndef CAN_CONFIG_H
 #define CAN_CONFIG_H
 
+#include "hal/hal.h"
+
 /*
  * One place for everything the host (hal/socketcan) and the drives (host_sim/world/drive.c,
  * or a real drive's own configuration) must agree on. docs/can.md has the frame table.
@@ -70,6 +72,8 @@
 #if CAN_CFG_ID_IMU <= 0x7F || CAN_CFG_ID_IMU > 0x7FF
 #error "the IMU ID must be an 11-bit ID outside the drive range"
 #endif
+_Static_assert(CAN_CFG_OP_WALK == HAL_CMD_WALK && CAN_CFG_OP_STOP == HAL_CMD_STOP && CAN_CFG_OP_REENABLE == HAL_CMD_REENABLE,
+               "the operator frame's codes are hal.h's hal_cmd_t");
 #if CAN_CFG_ID_OPERATOR <= 0x7F || CAN_CFG_ID_OPERATOR > 0x7FF || CAN_CFG_ID_OPERATOR == CAN_CFG_ID_IMU
 #error "the operator ID must be an 11-bit ID outside the drive range, not the IMU's"
 #endif

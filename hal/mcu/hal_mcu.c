@@ -117,6 +117,11 @@ hal_err_t hal_drives_enable(bool enable)
     return mcu_link_enable(enable, tick_us(s_seen));
 }
 
+hal_cmd_t hal_take_command(void)
+{
+    return mcu_link_take_command();
+}
+
 void hal_report_fault(const hal_fault_t *fault)
 {
     if (fault == 0)

@@ -61,7 +61,7 @@ static void send_tick(void)
 }
 
 /* An operator frame (can_proto_operator_decode): the newest valid command waits for
- * hal_mcu_take_command; a malformed one is counted and ignored. */
+ * mcu_link_take_command (hal_take_command); a malformed one is counted and ignored. */
 static void operator_frame(const can_frame8_t *f)
 {
     s_op_frames++;
@@ -152,13 +152,13 @@ hal_err_t mcu_link_enable(bool enable, uint64_t now_us)
 
 const can_policy_t *hal_mcu_link_policy(void) { return &s_pol; }
 
-bool hal_mcu_take_command(uint8_t *code)
+hal_cmd_t mcu_link_take_command(void)
 {
-    if (s_op_code == 0u)
-        return false;
-    *code = s_op_code;
+    const uint8_t c = s_op_code;
     s_op_code = 0u;
-    return true;
+    if (c == CAN_CFG_OP_REENABLE)
+        can_policy_reenable(&s_pol, s_now_us); /* the SAFE latch first, then the firmware's */
+    return (hal_cmd_t)c; /* can_proto_operator_decode: 0 (none) or a code of hal_cmd_t */
 }
 
 void hal_mcu_operator_counts(uint32_t *frames, uint32_t *bad)
@@ -167,4 +167,3 @@ void hal_mcu_operator_counts(uint32_t *frames, uint32_t *bad)
     *bad = s_op_bad;
 }
 
-void hal_mcu_link_reenable(void) { can_policy_reenable(&s_pol, s_now_us); }

@@ -95,3 +95,5 @@ void hal_mcu_get_torques(q9_22_t torque_nm[HAL_NLEGS])
     torque_nm[HAL_LEG_A] = s_torque_nm[HAL_LEG_A];
     torque_nm[HAL_LEG_B] = s_torque_nm[HAL_LEG_B];
 }
+
+hal_cmd_t mcu_link_take_command(void) { return HAL_CMD_NONE; }

@@ -33,11 +33,11 @@ hal_err_t mcu_link_write(const q9_22_t torque_nm[HAL_NLEGS]);
 hal_err_t mcu_link_enable(bool enable, uint64_t now_us);
 /* link_can.c only: the drive link's policy (mode, cause, counters), for reports and tests. */
 const can_policy_t *hal_mcu_link_policy(void);
-/* link_can.c only: the newest valid operator command (CAN_CFG_OP_*, can_config.h) received
- * and not yet taken; false when there is none. Its frames and the malformed ones so far. */
-bool hal_mcu_take_command(uint8_t *code);
+/* hal_take_command: link_none.c has no commands; link_can.c the newest valid operator frame
+ * (CAN_CFG_ID_OPERATOR, hal/can/can_config.h) received and not yet taken, and before it hands
+ * out HAL_CMD_REENABLE the policy's explicit re-enable after SAFE. */
+hal_cmd_t mcu_link_take_command(void);
+/* link_can.c only: the operator frames so far and the malformed ones among them. */
 void hal_mcu_operator_counts(uint32_t *frames, uint32_t *bad);
-/* link_can.c only: the policy's explicit re-enable after SAFE (the operator's REENABLE). */
-void hal_mcu_link_reenable(void);
 
 #endif /* MCU_LINK_H */

@@ -1,9 +1,10 @@
-/* hal_null.c - the null backend: every hal.h function exists and returns HAL_ERR_UNSUPPORTED */
+/* hal_null.c - the null backend: every hal.h function exists and does nothing (HAL_ERR_UNSUPPORTED, no command) */
 /* SPDX-License-Identifier: MIT */
 #include "hal/hal.h"
 
-/* Linking a program against this file proves it uses nothing beyond hal.h; it is also
- * compiled in the no-float check (no floating point anywhere in this file). */
+/* Linking a program against this file proves it uses nothing beyond hal.h (tests/test_hal_null.c
+ * links the firmware against it alone); it is also compiled in the no-float check (no floating
+ * point anywhere in this file). */
 
 hal_err_t hal_init(uint32_t tick_period_us)
 {
@@ -34,3 +35,5 @@ hal_err_t hal_drives_enable(bool enable)
 }
 
 void hal_report_fault(const hal_fault_t *fault) { (void)fault; }
+
+hal_cmd_t hal_take_command(void) { return HAL_CMD_NONE; }

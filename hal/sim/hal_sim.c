@@ -29,6 +29,10 @@ static struct {
     inj_drive_t drv[MAX_INJ];
     inj_deadline_t dl[MAX_INJ];
     unsigned n_sens, n_drv, n_dl;
+    struct { uint64_t at; hal_cmd_t cmd; } cmd[MAX_INJ]; /* the operator's schedule, in tick order */
+    unsigned n_cmd, next_cmd;
+    double wait_wall_s; /* wall-clock time inside the last hal_wait_next_tick */
+    uint64_t waits;     /* hal_wait_next_tick calls returned since hal_init */
     plant_t plants[2];  /* the plant and, with TICK_CONTACT, a trial copy (see advance_tick) */
     plant_t *p;         /* the current one */
     uint32_t period_us;
@@ -105,7 +109,7 @@ hal_err_t hal_sim_configure(const hal_sim_config_t *c)
     }
     S.cfg = *c;
     S.configured = true;
-    S.n_sens = S.n_drv = S.n_dl = 0;
+    S.n_sens = S.n_drv = S.n_dl = S.n_cmd = S.next_cmd = 0;
     S.err[0] = '\0';
     return HAL_OK;
 }
@@ -134,6 +138,27 @@ hal_err_t hal_sim_inject_missed_deadline(uint64_t at_tick, uint32_t k_ticks)
     S.dl[S.n_dl++] = (inj_deadline_t){at_tick, k_ticks};
     return HAL_OK;
 }
+
+hal_err_t hal_sim_schedule_command(uint64_t at_tick, hal_cmd_t cmd)
+{
+    if ((cmd != HAL_CMD_WALK && cmd != HAL_CMD_STOP && cmd != HAL_CMD_REENABLE) || S.n_cmd >= MAX_INJ ||
+        (S.n_cmd > 0 && at_tick < S.cmd[S.n_cmd - 1].at))
+        return HAL_ERR_ARG;
+    S.cmd[S.n_cmd].at = at_tick;
+    S.cmd[S.n_cmd].cmd = cmd;
+    S.n_cmd++;
+    return HAL_OK;
+}
+
+hal_cmd_t hal_take_command(void)
+{
+    if (!S.initialised || S.next_cmd >= S.n_cmd || S.cmd[S.next_cmd].at > S.tick) return HAL_CMD_NONE;
+    return S.cmd[S.next_cmd++].cmd;
+}
+
+double hal_sim_wait_wall_s(void) { return S.wait_wall_s; }
+
+uint64_t hal_sim_waits(void) { return S.waits; }
 
 /* ---- sensor model ------------------------------------------------------------------- */
 
@@ -289,6 +314,8 @@ hal_err_t hal_init(uint32_t tick_period_us)
     S.n_faults = 0;
     S.rng = S.cfg.seed;
     memset(&S.snap, 0, sizeof S.snap);
+    S.next_cmd = 0;
+    S.waits = 0;
     sample(0);
     if (S.cfg.can_wire) {
         hal_sim_wire_init(&S.wire, tick_period_us, 0, NULL);
@@ -429,7 +456,25 @@ static void advance_tick(void)
     S.time_us = us > S.time_us ? us : S.time_us;        /* never back */
 }
 
+static double wall_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static hal_err_t wait_next_tick(void);
+
 hal_err_t hal_wait_next_tick(void)
+{
+    const double t0_s = wall_now_s();
+    const hal_err_t e = wait_next_tick();
+    S.wait_wall_s = wall_now_s() - t0_s;
+    S.waits++;
+    return e;
+}
+
+static hal_err_t wait_next_tick(void)
 {
     if (!S.initialised) return HAL_ERR_STATE;
     if (S.stop != HAL_SIM_RUNNING) return HAL_ERR_STOP;

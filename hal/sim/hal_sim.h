@@ -115,6 +115,15 @@ hal_err_t hal_sim_inject_sensor(hal_sim_channel_t ch, hal_sim_sensor_fault_t mod
 hal_err_t hal_sim_inject_drive_fault(int leg, uint32_t code, uint64_t from_tick);
 hal_err_t hal_sim_inject_missed_deadline(uint64_t at_tick, uint32_t k_ticks);
 
+/* The operator's schedule (up to 16, in tick order; cleared by hal_sim_configure): from tick
+ * at_tick on, hal_take_command hands out cmd (one a call, in order). HAL_ERR_ARG for
+ * HAL_CMD_NONE or a code outside hal_cmd_t, a 17th, or a tick before the previous one's. */
+hal_err_t hal_sim_schedule_command(uint64_t at_tick, hal_cmd_t cmd);
+/* The wall-clock time (s) the last hal_wait_next_tick took: the plant's share of a loop pass. */
+double hal_sim_wait_wall_s(void);
+/* hal_wait_next_tick calls returned since hal_init (during a wait: the ones before it). */
+uint64_t hal_sim_waits(void);
+
 /* State of the run. */
 const plant_t *hal_sim_plant(void); /* the plant (read only) for logging */
 uint64_t hal_sim_tick(void);

@@ -293,13 +293,15 @@ void hal_report_fault(const hal_fault_t *fault)
                 (unsigned long long)fault->time_us);
 }
 
-bool hal_socketcan_take_command(uint8_t *code)
+hal_cmd_t hal_take_command(void)
 {
-    if (g_op_code == 0u) return false;
-    *code = g_op_code;
+    const uint8_t c = g_op_code;
     g_op_code = 0u;
-    return true;
+    if (c == CAN_CFG_OP_REENABLE) hal_socketcan_reenable(); /* the SAFE latch first, then the firmware's */
+    return (hal_cmd_t)c; /* can_proto_operator_decode: 0 (none) or a code of hal_cmd_t */
 }
+
+void hal_socketcan_queue_command(hal_cmd_t cmd) { g_op_code = (uint8_t)cmd; }
 
 void hal_socketcan_operator_counts(uint32_t *frames, uint32_t *bad)
 {

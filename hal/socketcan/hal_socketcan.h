@@ -19,11 +19,13 @@ typedef struct {
 void hal_socketcan_configure(const hal_socketcan_config_t *cfg);
 /* The explicit re-enable after a safe state (an operator action). */
 void hal_socketcan_reenable(void);
-/* The newest valid operator command received (CAN ID CAN_CFG_ID_OPERATOR, can_config.h:
- * CAN_CFG_OP_WALK / _STOP / _REENABLE) and not yet taken; false when there is none. Such frames
- * never reach the policy; malformed ones are counted and ignored. */
-bool hal_socketcan_take_command(uint8_t *code);
+/* hal_take_command: the newest valid operator frame (CAN ID CAN_CFG_ID_OPERATOR, can_config.h)
+ * received and not yet taken; REENABLE calls hal_socketcan_reenable first. Such frames never
+ * reach the policy; malformed ones are counted and ignored: */
 void hal_socketcan_operator_counts(uint32_t *frames, uint32_t *bad);
+/* The operator's command from the program (biped-fwcan --reenable-at): hal_take_command hands it
+ * out next, as if its frame had come (not counted as a frame). */
+void hal_socketcan_queue_command(hal_cmd_t cmd);
 /* The policy state and counters (read-only). */
 const can_policy_t *hal_socketcan_policy(void);
 /* How the ticks went (since hal_init). */

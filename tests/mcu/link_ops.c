@@ -1,8 +1,7 @@
-/* link_ops.c - MCU image: the chip's loop (app_loop.c, link_can.c) against scripted drives: operator walk / stop / re-enable, a drive fault, malformed frames */
+/* link_ops.c - MCU image: the chip's loop (fw_loop_once, link_can.c) against scripted drives: operator walk / stop / re-enable, a drive fault, malformed frames */
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "firmware/app/app_loop.h"
 #include "hal/can/can_config.h"
 #include "hal/can/can_imu.h"
 #include "firmware/fw.h"
@@ -146,7 +145,7 @@ int main(void)
     const can_policy_t *pol = hal_mcu_link_policy();
     uint32_t tick = 0, walk_seen = 0;
     for (;;) {
-        const hal_err_t e = app_loop_once(&g_fw);
+        const hal_err_t e = fw_loop_once(&g_fw);
         if (e == HAL_ERR_STOP)
             break;
         expect(e == HAL_OK, "hal_wait_next_tick", tick, (uint32_t)-e);
@@ -178,7 +177,7 @@ int main(void)
     }
     uint32_t frames = 0, bad = 0, applied = 0, refused = 0;
     hal_mcu_operator_counts(&frames, &bad);
-    app_loop_counts(&applied, &refused);
+    fw_command_counts(&g_fw, &applied, &refused);
     expect(frames == 6u && bad == 1u, "operator frames 6, malformed 1 (malformed)", tick, bad);
     expect(applied == 4u && refused == 1u, "commands applied 4 (walk, stop, re-enable, walk), refused 1 (refused)", tick,
            refused);

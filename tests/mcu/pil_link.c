@@ -2,7 +2,6 @@
 /* SPDX-License-Identifier: MIT */
 #include <stdint.h>
 
-#include "firmware/app/app_loop.h"
 #include "hal/can/can_config.h"
 #include "firmware/fw.h"
 #include "firmware/gaits.h"
@@ -93,7 +92,7 @@ mcu_can_err_t mcu_can_send(const can_frame8_t *f)
 /* Operator frames the recording does not have (the host issued FW_CMD_WALK itself): at the
  * first drain a malformed one (check byte wrong) and one with DLC 8, which the link must count
  * and ignore, and in the drain after which the host issued WALK the valid WALK frame, which
- * app_loop_once must apply after that tick's fw_tick, as the host did. */
+ * fw_loop_once must apply after that tick's fw_tick, as the host did. */
 static uint32_t s_op_given_in; /* the drain the injected frames were last handed out in (+1) */
 static unsigned s_op_k;
 static int operator_frame(can_frame8_t *f)
@@ -168,8 +167,8 @@ int main(void)
     }
     hal_mcu_set_tick_limit(pil_link_ticks);
     uint32_t drains = 0, walk_drain = UINT32_MAX, walk_ticks = 0, late = 0;
-    for (;;) { /* the chip's loop (app_loop.c): the WALK comes as an operator frame */
-        const hal_err_t e = app_loop_once(&g_fw);
+    for (;;) { /* the chip's loop (fw_loop_once): the WALK comes as an operator frame */
+        const hal_err_t e = fw_loop_once(&g_fw);
         if (e == HAL_ERR_STOP)
             break;
         if (e == HAL_ERR_TIMEOUT) {
@@ -209,7 +208,7 @@ int main(void)
     bad += differs("late ticks", late, 0u);
     uint32_t op_frames = 0, op_bad = 0, applied = 0, refused = 0;
     hal_mcu_operator_counts(&op_frames, &op_bad);
-    app_loop_counts(&applied, &refused);
+    fw_command_counts(&g_fw, &applied, &refused);
     bad += differs("operator frames", op_frames, 3u);
     bad += differs("malformed operator frames", op_bad, 2u);
     bad += differs("operator commands applied", applied, 1u);
