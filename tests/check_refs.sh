@@ -44,6 +44,7 @@ cat >"$tmp/allow" <<'EOF'
 ^/(host|mods|init|bin|dev|proc|sys)(/|$)	^tests/vcan/	paths inside the vcan test guest (its initramfs; the host's root mounted at /host), not on the machine that runs the tests
 ^/DISCARD/$	^linker/.*\.ld$	GNU ld's output section for discarded input, not a path
 ^/build/$	^\.gitignore$	gitignore syntax: build/ at the repository root
+^/root(/biped)?$	^tests/fresh\.sh$	the home and the clone inside the fresh Debian root fresh.sh makes (chroot), not this machine's
 EOF
 ROOTS='work|home|root|mnt|media|opt|srv|scratch|Users|data|shared|net|nfs|var'
 xargs awk -v roots="^(${ROOTS})$" -v allowf="$tmp/allow" -v sq="'" '
