@@ -9,9 +9,9 @@
 LINT_HOST_SRCS = $(sort $(CORE_SRCS) $(HOSTLIB_SRCS) $(CMD_SRCS) $(TEST_SRCS) $(filter-out hal/mcu/%,$(wildcard hal/*/*.c)))
 # the MCU sources outside the control path (that is linted with the host set): per board
 LINT_MCU_RV_SRCS  = $(sort $(filter-out $(MCU_CTL_SRCS),$(MCU_RV_CLANG_SRCS)))
-LINT_MCU_M4F_SRCS = $(sort $(filter %.c,$(MCU_HAL_SRCS_m4f) $(MCU_BOARDSRC_m4f) $(MCU_LINK_m4f-hw_control)) hal/mcu/app_main.c hal/mcu/link_none.c)
+LINT_MCU_M4F_SRCS = $(sort $(filter %.c,$(MCU_HAL_SRCS_m4f) $(MCU_BOARDSRC_m4f) $(MCU_LINK_m4f-hw_control)) firmware/app/app_main.c hal/mcu/link_none.c)
 LINT_MCU_M3_SRCS  = $(sort $(filter %.c,$(MCU_HAL_SRCS_m3) $(MCU_BOARDSRC_m3)))
-LINT_MCU_INC = $(INC) -Ihal/mcu -Itests/mcu
+LINT_MCU_INC = $(INC) -Itests/mcu/include
 LINT_MCU_ARGS_rv32 = --target=riscv32-unknown-elf -march=rv32imac -mabi=ilp32 $(MCU_DEFS_rv32)
 LINT_MCU_ARGS_m4f  = --target=thumbv7em-none-eabi -mcpu=cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16 $(MCU_DEFS_m4f)
 LINT_MCU_ARGS_m3   = --target=thumbv7m-none-eabi -mcpu=cortex-m3 -mfloat-abi=soft $(MCU_DEFS_m3)

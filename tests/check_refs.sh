@@ -45,6 +45,7 @@ cat >"$tmp/allow" <<'EOF'
 ^/DISCARD/$	^linker/.*\.ld$	GNU ld's output section for discarded input, not a path
 ^/root(/biped)?$	^tests/fresh\.sh$	paths inside the bootstrapped fresh root (its root user's home and the clone there), not on the machine that runs the tests
 ^/build/$	^\.gitignore$	gitignore syntax: build/ at the repository root
+^/root(/biped)?$	^tests/fresh\.sh$	the home and the clone inside the fresh Debian root fresh.sh makes (chroot), not this machine's
 EOF
 ROOTS='work|home|root|mnt|media|opt|srv|scratch|Users|data|shared|net|nfs|var'
 xargs awk -v roots="^(${ROOTS})$" -v allowf="$tmp/allow" -v sq="'" '

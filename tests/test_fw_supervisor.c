@@ -10,11 +10,11 @@
 
 #include <cmocka.h>
 
-#include "fw.h"
-#include "gaits.h"
-#include "hal.h"
-#include "model.h"
-#include "testutil.h"
+#include "firmware/fw.h"
+#include "firmware/gaits.h"
+#include "hal/hal.h"
+#include "model/model.h"
+#include "tests/testutil.h"
 
 #define P29 (1.0 / 536870912.0)
 #define P26 (8.0 * P29)
@@ -72,6 +72,8 @@ void hal_report_fault(const hal_fault_t *fault)
     hal.faults_reported++;
     hal.last_fault = *fault;
 }
+
+hal_cmd_t hal_take_command(void) { return HAL_CMD_NONE; }
 
 /* ---- helpers -------------------------------------------------------------------------- */
 static q2_29_t rad(double x) { return (q2_29_t)lround(x / P29); }

@@ -6,14 +6,14 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "../hal.h"
-#include "can_policy.h"
+#include "hal/hal.h"
+#include "hal/can/can_policy.h"
 
 /*
  * hal_mcu.c owns the tick and the time; one link file per image owns the data:
  *   link_none.c  a sensor snapshot set by the image (hal_mcu_set_sensors: the PIL images,
  *                the emulated control image's stub) and a torque latch (hal_mcu_get_torques);
- *   link_can.c   the drive link: firmware/can_policy.c (the same policy, frames and fault
+ *   link_can.c   the drive link: hal/can/can_policy.c (the same policy, frames and fault
  *                handling as hal/socketcan and hal/sim's CAN wire) over a frame transport
  *                (mcu_can.h: can_bxcan.c on the STM32F405, a recorded bus in tests/mcu/pil_link.c).
  * The link's clock is the tick grid: t_us = ticks * period, the instants hal/sim's CAN wire
@@ -33,11 +33,11 @@ hal_err_t mcu_link_write(const q9_22_t torque_nm[HAL_NLEGS]);
 hal_err_t mcu_link_enable(bool enable, uint64_t now_us);
 /* link_can.c only: the drive link's policy (mode, cause, counters), for reports and tests. */
 const can_policy_t *hal_mcu_link_policy(void);
-/* link_can.c only: the newest valid operator command (CAN_CFG_OP_*, can_config.h) received
- * and not yet taken; false when there is none. Its frames and the malformed ones so far. */
-bool hal_mcu_take_command(uint8_t *code);
+/* hal_take_command: link_none.c has no commands; link_can.c the newest valid operator frame
+ * (CAN_CFG_ID_OPERATOR, hal/can/can_config.h) received and not yet taken, and before it hands
+ * out HAL_CMD_REENABLE the policy's explicit re-enable after SAFE. */
+hal_cmd_t mcu_link_take_command(void);
+/* link_can.c only: the operator frames so far and the malformed ones among them. */
 void hal_mcu_operator_counts(uint32_t *frames, uint32_t *bad);
-/* link_can.c only: the policy's explicit re-enable after SAFE (the operator's REENABLE). */
-void hal_mcu_link_reenable(void);
 
 #endif /* MCU_LINK_H */

@@ -6,9 +6,9 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "hal.h"
-#include "hal_sim_wire.h"
-#include "plant.h"
+#include "hal/hal.h"
+#include "hal/sim/hal_sim_wire.h"
+#include "host_sim/world/plant.h"
 
 /*
  * Only host programs and tests use this header; firmware sees hal.h alone.
@@ -86,7 +86,7 @@ typedef struct {
                                     late. Needs tick_sync FREE (the wire is lockstep with whole
                                     ticks), no sensor noise or quantisation of hal_sim's own (the
                                     frames quantise) and no sensor or drive fault injection */
-    int wire_dir[2];             /* can_wire: how drive A, B is mounted (firmware/can_config.h, */
+    int wire_dir[2];             /* can_wire: how drive A, B is mounted (hal/can/can_config.h, */
     double wire_zero_rad[2];     /* default CAN_CFG_DIR_*, CAN_CFG_ZERO_*): +1 or -1; |zero| < pi;
                                     the host's policy and the simulated drives both get it */
 } hal_sim_config_t;
@@ -114,6 +114,15 @@ const char *hal_sim_error_text(void);
 hal_err_t hal_sim_inject_sensor(hal_sim_channel_t ch, hal_sim_sensor_fault_t mode, uint64_t from_tick);
 hal_err_t hal_sim_inject_drive_fault(int leg, uint32_t code, uint64_t from_tick);
 hal_err_t hal_sim_inject_missed_deadline(uint64_t at_tick, uint32_t k_ticks);
+
+/* The operator's schedule (up to 16, in tick order; cleared by hal_sim_configure): from tick
+ * at_tick on, hal_take_command hands out cmd (one a call, in order). HAL_ERR_ARG for
+ * HAL_CMD_NONE or a code outside hal_cmd_t, a 17th, or a tick before the previous one's. */
+hal_err_t hal_sim_schedule_command(uint64_t at_tick, hal_cmd_t cmd);
+/* The wall-clock time (s) the last hal_wait_next_tick took: the plant's share of a loop pass. */
+double hal_sim_wait_wall_s(void);
+/* hal_wait_next_tick calls returned since hal_init (during a wait: the ones before it). */
+uint64_t hal_sim_waits(void);
 
 /* State of the run. */
 const plant_t *hal_sim_plant(void); /* the plant (read only) for logging */

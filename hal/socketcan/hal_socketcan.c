@@ -1,6 +1,6 @@
 /* hal_socketcan.c - the hal.h backend over SocketCAN CAN_RAW: drain, compute, send; fault policy in can_policy.c */
 /* SPDX-License-Identifier: MIT */
-#include "hal_socketcan.h"
+#include "hal/socketcan/hal_socketcan.h"
 
 #include <errno.h>
 #include <net/if.h>
@@ -16,8 +16,8 @@
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
 
-#include "can_config.h"
-#include "hal.h"
+#include "hal/can/can_config.h"
+#include "hal/hal.h"
 
 static hal_socketcan_config_t g_cfg = {.ifname = "vcan0", .lockstep = false, .lockstep_timeout_ms = 200};
 static int g_fd = -1;
@@ -293,13 +293,15 @@ void hal_report_fault(const hal_fault_t *fault)
                 (unsigned long long)fault->time_us);
 }
 
-bool hal_socketcan_take_command(uint8_t *code)
+hal_cmd_t hal_take_command(void)
 {
-    if (g_op_code == 0u) return false;
-    *code = g_op_code;
+    const uint8_t c = g_op_code;
     g_op_code = 0u;
-    return true;
+    if (c == CAN_CFG_OP_REENABLE) hal_socketcan_reenable(); /* the SAFE latch first, then the firmware's */
+    return (hal_cmd_t)c; /* can_proto_operator_decode: 0 (none) or a code of hal_cmd_t */
 }
+
+void hal_socketcan_queue_command(hal_cmd_t cmd) { g_op_code = (uint8_t)cmd; }
 
 void hal_socketcan_operator_counts(uint32_t *frames, uint32_t *bad)
 {
