@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "fw.h"
+#include "firmware/fw.h"
 
 /* each name non-empty and different from the others and from the unknown text */
 static void distinct(const char *const *names, size_t n, const char *unknown)
