@@ -42,11 +42,13 @@ CFLAGS_cov := $(WARN) $(INC) $(HOST_DEFS) -O0 -g -MMD -MP --coverage
 LDFLAGS_cov := --coverage
 $(eval $(call VARIANT,cov))
 $(if $(value HALCAN_VARIANT),$(eval $(call HALCAN_VARIANT,cov)))
-COV_TESTS := $(addprefix $(BUILD)/cov/tests/,$(TEST_NAMES))
+# every suite but test_hal_null, which links the null backend alone (hal/null.mk) where the
+# variant's libraries hold the sim backend
+COV_TESTS := $(addprefix $(BUILD)/cov/tests/,$(filter-out test_hal_null,$(TEST_NAMES)))
 COV_CMDS  := $(addprefix $(BUILD)/cov/biped-,$(CMD_NAMES))
 # the folders with a floor (percent of lines); hal/socketcan is measured in the vcan guest
 COV_FLOOR   ?= 90
-COV_FOLDERS := firmware model hal/sim
+COV_FOLDERS := firmware model hal/can hal/sim
 
 .PHONY: coverage coverage-build
 coverage-build: $(COV_TESTS) $(COV_CMDS)

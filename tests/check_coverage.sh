@@ -1,5 +1,5 @@
 #!/bin/sh
-# check_coverage.sh - `make coverage`: the suites and walks built with --coverage hold 90 % of lines in firmware/, model/ and hal/sim/
+# check_coverage.sh - `make coverage`: the suites and walks built with --coverage hold 90 % of lines in firmware/, model/, hal/can/ and hal/sim/
 set -u
 BUILD=${BUILD:-build}
 command -v gcovr >/dev/null 2>&1 || { echo "check_coverage: gcovr not installed (tests/deps.sh)"; exit 1; }

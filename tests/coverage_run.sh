@@ -1,12 +1,12 @@
 #!/bin/sh
 # coverage_run.sh - run the --coverage build (make coverage-build), print line coverage per folder, hold the floor
-# usage: BUILD=build COV_FLOOR=90 COV_FOLDERS="firmware model hal/sim" sh tests/coverage_run.sh
+# usage: BUILD=build COV_FLOOR=90 COV_FOLDERS="firmware model hal/can hal/sim" sh tests/coverage_run.sh
 # Runs every cmocka suite of $BUILD/cov/tests and a few walks of the commands, then gcovr over
 # firmware/, model/ and hal/; exit 1 if a folder of COV_FOLDERS is under COV_FLOOR % of lines.
 set -u
 BUILD=${BUILD:-build}
 FLOOR=${COV_FLOOR:-90}
-FOLDERS=${COV_FOLDERS:-firmware model hal/sim}
+FOLDERS=${COV_FOLDERS:-firmware model hal/can hal/sim}
 C=$BUILD/cov
 [ -d "$C/obj" ] || { echo "coverage: no $C/obj (make coverage-build)"; exit 1; }
 find "$C/obj" -name '*.gcda' -exec rm -f {} +
